@@ -1,0 +1,166 @@
+//! Mixed displacement-pressure formulation with Polynomial Pressure Projection (seed eq. 7-9).
+//!
+//! Unknowns per node: Δu and the Kirchhoff mean stress π ("pressure" in the seed's sense: the
+//! volumetric stress, tension positive), both interpolated with the same linear shape functions
+//! (P1-P1 on triangles, Q1-Q1 on quadrilaterals). At a point π_h = Σ N_a π_a and
+//!
+//! ```text
+//!   τ = s(bᵉ_tr, π_h) + π_h I                         (seed eq. 7, in Kirchhoff form)
+//! ```
+//!
+//! where the deviator s comes from the law with π_h imposed (so a Drucker-Prager point yields
+//! with the interpolated pressure). The continuity equation (seed eq. 8-9), written over the
+//! reference volume and divided by K,
+//!
+//! ```text
+//!   r_π,a = Σ_p V₀ N_a (π_law − π_h) / K  −  Σ_b S_ab π_b
+//! ```
+//!
+//! enforces π_h = π_law = K ln Jᵉ (the derivative U′ of the volumetric energy, in Kirchhoff
+//! form, with the law's tension cut-off) weakly. For the Neo-Hookean law it is the stationarity
+//! condition of Π(u, π) = ∫ [W(b̄) + π ln J − π²/(2K)] dV₀, so the elastic system is symmetric
+//! (indefinite); the non-associative Drucker-Prager tangent makes it unsymmetric.
+//!
+//! **PPP stabilisation** (Dohrmann & Bochev 2004). Equal-order P1-P1 violates the inf-sup
+//! condition and admits spurious pressure modes. The projection term
+//! −α ∫ (π − Π₀π)(q − Π₀q), with Π₀ the L² projection onto constants per element, penalises only
+//! the part of the pressure that a stable pair (P1-P0) could not represent, so it is consistent
+//! (zero for an element-wise constant pressure) and needs no tuned length scale. Dohrmann &
+//! Bochev derive α = 1/μ for Stokes flow with viscosity μ; the elastic analogue is α = 1/G, scaled
+//! by the case key `solver.stabilization` (default 1; Kratos' MPM u-p element uses 8 in 2D). In
+//! MPM the element integrals use the material points of the element with their reference
+//! volumes as weights w_p:
+//!
+//! ```text
+//!   N̄_a = Σ_p w_p N_a(x_p) / Σ_p w_p,      S_ab = Σ_p (α_p w_p) (N_a − N̄_a)(N_b − N̄_b)
+//! ```
+//!
+//! so a partly filled cell is stabilised over the material it holds.
+//!
+//! Linearisation (node stride 3: u_x, u_y, π):
+//!
+//! ```text
+//!   K_uu  as in the irreducible formulation, with A taken at fixed π_h
+//!   K_uπ[a i, b] = Σ V₀ ((∂τ/∂π_h) ∇_x N_a)_i N_b
+//!   K_πu[a, b k] = Σ V₀ N_a (∂π_law/∂l_kl) (∇_x N_b)_l / K
+//!   K_ππ[a, b]   = Σ V₀ N_a N_b (∂π_law/∂π_h − 1) / K − S_ab
+//! ```
+
+use super::{
+    Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics,
+};
+use crate::grid::MAX_NODES;
+use crate::material::ConstitutiveLaw;
+use crate::tensor::push;
+
+const NDN: usize = 3;
+
+/// Add the residual (and tangent) of one point; returns its trial state.
+#[inline]
+pub fn add_point(
+    p: &PointInput<'_>,
+    tangent: bool,
+    local: &mut Local,
+) -> Result<TrialPoint, Inverted> {
+    let kin = kinematics(p)?;
+    let be_tr = push(&kin.f, &p.history.be);
+    let nn = p.nn;
+    let n = &p.shape.n;
+    let pi_h: f64 = (0..nn).map(|a| n[a] * p.pi[a]).sum();
+    let bulk = p.law.bulk_modulus();
+    let v0 = p.volume0;
+    let nd = local.ndof;
+    let r = if tangent {
+        let (r, t) = p.law.update_with_tangent(&be_tr, p.history, Some(pi_h), 2);
+        add_displacement_block(local, NDN, nn, v0, &kin, &r.tau, &t.dtau);
+        for a in 0..nn {
+            let g = kin.grad[a];
+            let dp = &t.dtau_dp;
+            let col_a = [
+                dp[(0, 0)] * g[0] + dp[(0, 1)] * g[1],
+                dp[(1, 0)] * g[0] + dp[(1, 1)] * g[1],
+            ];
+            for b in 0..nn {
+                // K_uπ
+                for i in 0..2 {
+                    local.k[(a * NDN + i) * nd + b * NDN + 2] += v0 * col_a[i] * n[b];
+                }
+                // K_πu
+                let gb = kin.grad[b];
+                for k in 0..2 {
+                    let d = t.dpi_law.d[k][0] * gb[0] + t.dpi_law.d[k][1] * gb[1];
+                    local.k[(a * NDN + 2) * nd + b * NDN + k] += v0 * n[a] * d / bulk;
+                }
+                // K_ππ
+                local.k[(a * NDN + 2) * nd + b * NDN + 2] +=
+                    v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
+            }
+        }
+        r
+    } else {
+        p.law.update(&be_tr, p.history, Some(pi_h))
+    };
+    add_internal_force(local, NDN, nn, v0, &kin, &r.tau);
+    for a in 0..nn {
+        local.r[a * NDN + 2] += v0 * n[a] * (r.pi_law - pi_h) / bulk;
+    }
+    Ok(TrialPoint {
+        f_inc: kin.f,
+        history: r.history,
+        tau: r.tau,
+        mean: pi_h,
+        regime: r.regime as u8,
+    })
+}
+
+/// One point's share of the element's PPP term: its shape function values, weight w_p and
+/// α_p = stabilization / G_p.
+#[derive(Clone, Copy)]
+pub struct ProjectionPoint {
+    pub n: [f64; MAX_NODES],
+    pub weight: f64,
+    pub alpha: f64,
+}
+
+/// Add the element's PPP stabilisation over its points (two passes: N̄, then S).
+pub fn add_stabilization(
+    local: &mut Local,
+    nn: usize,
+    points: impl Iterator<Item = ProjectionPoint> + Clone,
+    pi: &[f64; MAX_NODES],
+    tangent: bool,
+) {
+    let mut w = 0.0;
+    let mut count = 0;
+    let mut nbar = [0.0; MAX_NODES];
+    for p in points.clone() {
+        w += p.weight;
+        count += 1;
+        for a in 0..nn {
+            nbar[a] += p.weight * p.n[a];
+        }
+    }
+    if count < 2 || w <= 0.0 {
+        return;
+    }
+    nbar.iter_mut().for_each(|v| *v /= w);
+    let mut s = [[0.0; MAX_NODES]; MAX_NODES];
+    for p in points {
+        let aw = p.alpha * p.weight;
+        for a in 0..nn {
+            let da = p.n[a] - nbar[a];
+            for b in 0..nn {
+                s[a][b] += aw * da * (p.n[b] - nbar[b]);
+            }
+        }
+    }
+    let nd = local.ndof;
+    for a in 0..nn {
+        for b in 0..nn {
+            local.r[a * NDN + 2] -= s[a][b] * pi[b];
+            if tangent {
+                local.k[(a * NDN + 2) * nd + b * NDN + 2] -= s[a][b];
+            }
+        }
+    }
+}

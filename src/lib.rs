@@ -1,0 +1,14 @@
+//! talus — an implicit material point method for granular flow and large-deformation solids.
+//!
+//! The method of Iaconeta, Larese, Rossi & Oñate (variational implicit MPM in Kratos), built as:
+//! [`grid`] (background mesh) + [`particles`] (material points) + [`material`] (constitutive laws)
+//! → [`step`] (one implicit step, as phases) with [`formulation`] (the point contributions of the
+//! irreducible and mixed forms) and [`linalg`] (equations and solvers).
+pub mod formulation;
+pub mod grid;
+pub mod linalg;
+pub mod material;
+pub mod model;
+pub mod particles;
+pub mod step;
+pub mod tensor;

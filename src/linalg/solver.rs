@@ -1,0 +1,394 @@
+//! Linear solvers for the Newton correction K δ = −r, behind one small trait.
+//!
+//! - [`Direct`]: faer's sparse Cholesky (LLᵀ) for symmetric systems, falling back to sparse LU
+//!   when the matrix is not positive definite, and LU for unsymmetric ones (non-associative
+//!   plasticity, the mixed u-p system). The symbolic analysis is cached per pattern generation and
+//!   reused across Newton iterations and across steps while the pattern is unchanged. A solve is
+//!   followed by iterative refinement when its residual is not small (the near-incompressible
+//!   mixed system).
+//! - [`Iterative`]: faer's matrix-free conjugate gradient (symmetric) or BiCGSTAB (unsymmetric),
+//!   preconditioned by point Jacobi. At small Δt the tangent is dominated by the lumped inertia
+//!   M/(β Δt²) and converges in few iterations; at large Δt the direct solver wins.
+//!
+//! Factorisations run on one thread (`Par::Seq`): the systems of a step are small, and this keeps
+//! every result bit-for-bit independent of the thread count.
+
+use super::Pattern;
+use faer::Par;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::SolveCore;
+use faer::matrix_free::{IdentityPrecond, InitialGuessStatus};
+use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, MatRef, Side};
+use faer_precond::JacobiPrecond;
+
+/// Which solver a case asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinearSolverKind {
+    Direct,
+    Iterative,
+}
+
+/// A square sparse matrix over a [`Pattern`].
+#[derive(Clone, Copy, Debug)]
+pub struct SystemMatrix<'a> {
+    pub pattern: &'a Pattern,
+    pub values: &'a [f64],
+    /// Whether the matrix is known to be symmetric.
+    pub symmetric: bool,
+}
+
+impl SystemMatrix<'_> {
+    fn faer(&self) -> SparseColMatRef<'_, usize, f64> {
+        let p = self.pattern;
+        let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
+        SparseColMatRef::new(sym, self.values)
+    }
+
+    /// y = A x.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        let p = self.pattern;
+        for j in 0..p.n {
+            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
+                y[p.row_idx[k]] += self.values[k] * x[j];
+            }
+        }
+    }
+
+    pub fn diagonal(&self) -> Vec<f64> {
+        self.pattern.diag.iter().map(|&k| self.values[k]).collect()
+    }
+}
+
+/// What a solve did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SolveStats {
+    pub method: &'static str,
+    /// Krylov iterations, or refinement steps of a direct solve.
+    pub iterations: usize,
+    /// Whether a symbolic analysis was computed (pattern changed).
+    pub analysed: bool,
+    /// ‖b − A x‖ / ‖b‖.
+    pub relative_residual: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SolveError {
+    #[error("the tangent matrix is singular ({0})")]
+    Singular(String),
+    #[error(
+        "the Krylov solver did not converge in {iterations} iterations (relative residual {residual:.3e})"
+    )]
+    NoConvergence { iterations: usize, residual: f64 },
+    #[error("the linear solve produced non-finite values")]
+    NonFinite,
+}
+
+pub trait LinearSolver: Send {
+    /// Solve A x = b.
+    fn solve(
+        &mut self,
+        a: SystemMatrix<'_>,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<SolveStats, SolveError>;
+    fn name(&self) -> &'static str;
+}
+
+pub fn make_solver(kind: LinearSolverKind) -> Box<dyn LinearSolver> {
+    match kind {
+        LinearSolverKind::Direct => Box::new(Direct::default()),
+        LinearSolverKind::Iterative => Box::new(Iterative::default()),
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn relative_residual(a: &SystemMatrix<'_>, b: &[f64], x: &[f64], r: &mut Vec<f64>) -> f64 {
+    r.resize(b.len(), 0.0);
+    a.apply(x, r);
+    r.iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
+    norm(r) / norm(b).max(f64::MIN_POSITIVE)
+}
+
+/// Sparse direct solver with cached symbolic analyses.
+#[derive(Default)]
+pub struct Direct {
+    llt: Option<(u64, SymbolicLlt<usize>)>,
+    lu: Option<(u64, SymbolicLu<usize>)>,
+    /// Pattern generation whose matrix was found not positive definite.
+    not_spd: Option<u64>,
+    scratch: Vec<f64>,
+}
+
+enum Factor {
+    Llt(Llt<usize, f64>),
+    Lu(Lu<usize, f64>),
+}
+
+impl Factor {
+    fn solve_in_place(&self, x: &mut [f64]) {
+        let n = x.len();
+        let m = MatMut::from_column_major_slice_mut(x, n, 1);
+        match self {
+            Factor::Llt(f) => f.solve_in_place_with_conj(Conj::No, m),
+            Factor::Lu(f) => f.solve_in_place_with_conj(Conj::No, m),
+        }
+    }
+}
+
+impl Direct {
+    fn factor(&mut self, a: &SystemMatrix<'_>) -> Result<(Factor, bool, &'static str), SolveError> {
+        let generation = a.pattern.generation;
+        let mat = a.faer();
+        let mut analysed = false;
+        if a.symmetric && self.not_spd != Some(generation) {
+            if self.llt.as_ref().map(|(g, _)| *g) != Some(generation) {
+                let s = SymbolicLlt::try_new(mat.symbolic(), Side::Lower)
+                    .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+                self.llt = Some((generation, s));
+                analysed = true;
+            }
+            let sym = self.llt.as_ref().unwrap().1.clone();
+            match Llt::try_new_with_symbolic(sym, mat, Side::Lower) {
+                Ok(f) => return Ok((Factor::Llt(f), analysed, "cholesky")),
+                Err(_) => self.not_spd = Some(generation),
+            }
+        }
+        if self.lu.as_ref().map(|(g, _)| *g) != Some(generation) {
+            let s = SymbolicLu::try_new(mat.symbolic())
+                .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+            self.lu = Some((generation, s));
+            analysed = true;
+        }
+        let sym = self.lu.as_ref().unwrap().1.clone();
+        let f = Lu::try_new_with_symbolic(sym, mat)
+            .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+        Ok((Factor::Lu(f), analysed, "lu"))
+    }
+}
+
+impl LinearSolver for Direct {
+    fn solve(
+        &mut self,
+        a: SystemMatrix<'_>,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<SolveStats, SolveError> {
+        faer::set_global_parallelism(Par::Seq);
+        let (factor, analysed, method) = self.factor(&a)?;
+        x.copy_from_slice(b);
+        factor.solve_in_place(x);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let mut rel = relative_residual(&a, b, x, &mut scratch);
+        let mut steps = 0;
+        // Iterative refinement: a saddle-point LU near the incompressible limit can lose digits.
+        while rel > 1e-12 && rel.is_finite() && steps < 3 {
+            factor.solve_in_place(&mut scratch);
+            x.iter_mut().zip(&scratch).for_each(|(xi, di)| *xi += di);
+            rel = relative_residual(&a, b, x, &mut scratch);
+            steps += 1;
+        }
+        self.scratch = scratch;
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(SolveError::NonFinite);
+        }
+        Ok(SolveStats {
+            method,
+            iterations: steps,
+            analysed,
+            relative_residual: rel,
+        })
+    }
+
+    fn name(&self) -> &'static str {
+        "direct"
+    }
+}
+
+/// Jacobi-preconditioned Krylov solver (CG or BiCGSTAB).
+pub struct Iterative {
+    pub rel_tol: f64,
+    pub max_iters: usize,
+}
+
+impl Default for Iterative {
+    fn default() -> Self {
+        Self {
+            rel_tol: 1e-10,
+            max_iters: 5000,
+        }
+    }
+}
+
+impl LinearSolver for Iterative {
+    fn solve(
+        &mut self,
+        a: SystemMatrix<'_>,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<SolveStats, SolveError> {
+        let n = b.len();
+        let mat = a.faer();
+        let diag = a.diagonal();
+        let precond = JacobiPrecond::try_from_diagonal(&diag)
+            .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+        x.iter_mut().for_each(|v| *v = 0.0);
+        let out = MatMut::from_column_major_slice_mut(x, n, 1);
+        let rhs = MatRef::from_column_major_slice(b, n, 1);
+        let par = Par::Seq;
+        let (iterations, method) = if a.symmetric {
+            use faer::matrix_free::conjugate_gradient::*;
+            let params = CgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance: 0.0,
+                rel_tolerance: self.rel_tol,
+                max_iters: self.max_iters,
+                ..Default::default()
+            };
+            let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, mat, 1, par));
+            match conjugate_gradient(
+                out,
+                &precond,
+                mat,
+                rhs,
+                params,
+                |_| {},
+                par,
+                MemStack::new(&mut buf),
+            ) {
+                Ok(info) => (info.iter_count, "cg+jacobi"),
+                Err(CgError::NoConvergence { rel_residual, .. }) => {
+                    return Err(SolveError::NoConvergence {
+                        iterations: self.max_iters,
+                        residual: rel_residual,
+                    });
+                }
+                Err(e) => return Err(SolveError::Singular(format!("{e:?}"))),
+            }
+        } else {
+            use faer::matrix_free::bicgstab::*;
+            let params = BicgParams {
+                initial_guess: InitialGuessStatus::MaybeNonZero,
+                abs_tolerance: 0.0,
+                rel_tolerance: self.rel_tol,
+                max_iters: self.max_iters,
+                ..Default::default()
+            };
+            let ident = IdentityPrecond { dim: n };
+            let mut buf = MemBuffer::new(bicgstab_scratch(&ident, &precond, mat, 1, par));
+            match bicgstab(
+                out,
+                &ident,
+                &precond,
+                mat,
+                rhs,
+                params,
+                |_| {},
+                par,
+                MemStack::new(&mut buf),
+            ) {
+                Ok(info) => (info.iter_count, "bicgstab+jacobi"),
+                Err(BicgError::NoConvergence { rel_residual, .. }) => {
+                    return Err(SolveError::NoConvergence {
+                        iterations: self.max_iters,
+                        residual: rel_residual,
+                    });
+                }
+            }
+        };
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(SolveError::NonFinite);
+        }
+        let mut r = Vec::new();
+        let rel = relative_residual(&a, b, x, &mut r);
+        Ok(SolveStats {
+            method,
+            iterations,
+            analysed: false,
+            relative_residual: rel,
+        })
+    }
+
+    fn name(&self) -> &'static str {
+        "iterative"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::DofMap;
+
+    /// 1D chain of springs plus a diagonal shift, as a 2-dof-per-node pattern.
+    fn chain(n_nodes: usize, shift: f64, skew: f64) -> (Pattern, Vec<f64>) {
+        let elems: Vec<[u32; 2]> = (0..n_nodes as u32 - 1).map(|i| [i, i + 1]).collect();
+        let dofs = DofMap::new(2, &vec![true; n_nodes], &vec![[false; 2]; n_nodes]);
+        let (p, s) = Pattern::build(elems.iter().map(|e| &e[..]), 2, &dofs);
+        let mut v = vec![0.0; p.nnz()];
+        for e in 0..elems.len() {
+            for a in 0..4 {
+                for b in 0..4 {
+                    let k = s.kpos[(e * 4 + a) * 4 + b] as usize;
+                    let same = (a % 2) == (b % 2);
+                    let sign = if (a / 2) == (b / 2) { 1.0 } else { -1.0 };
+                    if same {
+                        v[k] += sign + if a < b { skew } else { 0.0 };
+                    }
+                }
+            }
+        }
+        for &d in &p.diag {
+            v[d] += shift;
+        }
+        (p, v)
+    }
+
+    fn check(solver: &mut dyn LinearSolver, symmetric: bool, skew: f64) {
+        let (p, v) = chain(40, 0.1, skew);
+        let a = SystemMatrix {
+            pattern: &p,
+            values: &v,
+            symmetric,
+        };
+        let x_true: Vec<f64> = (0..p.n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut b = vec![0.0; p.n];
+        a.apply(&x_true, &mut b);
+        let mut x = vec![0.0; p.n];
+        let stats = solver.solve(a, &b, &mut x).unwrap();
+        let err = x
+            .iter()
+            .zip(&x_true)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(err < 1e-8, "{}: error {err}", stats.method);
+    }
+
+    #[test]
+    fn direct_and_iterative_solve_symmetric_and_unsymmetric_systems() {
+        check(&mut Direct::default(), true, 0.0);
+        check(&mut Direct::default(), false, 0.05);
+        check(&mut Iterative::default(), true, 0.0);
+        check(&mut Iterative::default(), false, 0.05);
+    }
+
+    #[test]
+    fn indefinite_symmetric_falls_back_to_lu() {
+        let (p, mut v) = chain(10, 0.1, 0.0);
+        v[p.diag[3]] = -5.0;
+        let a = SystemMatrix {
+            pattern: &p,
+            values: &v,
+            symmetric: true,
+        };
+        let b: Vec<f64> = (0..p.n).map(|i| i as f64).collect();
+        let mut x = vec![0.0; p.n];
+        let st = Direct::default().solve(a, &b, &mut x).unwrap();
+        assert_eq!(st.method, "lu");
+        assert!(st.relative_residual < 1e-12);
+    }
+}

@@ -1,0 +1,136 @@
+//! Neo-Hookean Drucker-Prager plasticity at finite strain (seed §2.3).
+//!
+//! The law is assembled from replaceable pieces:
+//! - the elastic part: [`NeoHookean`] in terms of bᵉ (seed eq. 10-12),
+//! - the yield criterion: [`DruckerPragerYield`] (seed eq. 14),
+//! - the hardening law: [`LinearHardening`] of the shear strength κ,
+//! - the flow rule and its return mapping: [`return_mapping`], non-associative with the
+//!   plastic potential ‖dev τ‖ + (μ_ψ/√3) tr τ (μ_ψ = 0 by default: seed eq. 16, plastically
+//!   incompressible), including the apex return and the tension cut-off of cohesionless material.
+//!
+//! Kinematics: F = Fᵉ Fᵖ, carried as the elastic left Cauchy-Green tensor bᵉ = Fᵉ Fᵉᵀ (3×3 in
+//! plane strain, with its out-of-plane component). Tension is positive throughout.
+
+pub mod hardening;
+pub mod return_mapping;
+pub mod yield_criterion;
+
+pub use hardening::LinearHardening;
+pub use return_mapping::{Branch, Cone, ReturnState};
+pub use yield_criterion::{DruckerPragerYield, cone_coefficient};
+
+use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
+use crate::tensor::{Mat3, ScalarTangent, Tangent, basis, eye};
+
+/// Drucker-Prager elastoplastic law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DruckerPrager {
+    pub elastic: NeoHookean,
+    pub yield_criterion: DruckerPragerYield,
+    pub hardening: LinearHardening,
+    /// μ_ψ = cone_coefficient(ψ) of the plastic potential (ψ: dilatancy angle).
+    pub dilatancy: f64,
+}
+
+impl DruckerPrager {
+    /// From Young's modulus (Pa), Poisson's ratio, friction and dilatancy angles (radians) and
+    /// the shear strength κ (Pa).
+    pub fn new(youngs: f64, poisson: f64, friction: f64, dilatancy: f64, kappa: f64) -> Self {
+        Self {
+            elastic: NeoHookean::from_youngs(youngs, poisson),
+            yield_criterion: DruckerPragerYield::from_friction_angle(friction),
+            hardening: LinearHardening::perfect(kappa),
+            dilatancy: cone_coefficient(dilatancy),
+        }
+    }
+
+    fn cone(&self) -> Cone<'_> {
+        Cone {
+            elastic: &self.elastic,
+            yield_criterion: &self.yield_criterion,
+            hardening: &self.hardening,
+            dilatancy: self.dilatancy,
+        }
+    }
+
+    fn response(&self, be_trial: &Mat3, history: &History, st: &ReturnState) -> Response {
+        let pi = if st.mixed { None } else { Some(st.pi_law) };
+        let (be, eps_p) = self.cone().committed(be_trial, history.eps_p, st);
+        let regime = match (st.branch, st.capped) {
+            (Branch::Apex, _) | (_, true) => Regime::Apex,
+            (Branch::Cone, false) => Regime::Plastic,
+            (Branch::Elastic, false) => Regime::Elastic,
+        };
+        Response {
+            tau: st.s + eye() * pi.unwrap_or(0.0),
+            pi_law: st.pi_law,
+            history: History { be, eps_p },
+            regime,
+        }
+    }
+}
+
+impl ConstitutiveLaw for DruckerPrager {
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
+        let st = self.cone().return_map(be_trial, history.eps_p, pressure);
+        let mut r = self.response(be_trial, history, &st);
+        if let Some(p) = pressure {
+            r.tau += eye() * p;
+        }
+        r
+    }
+
+    fn update_with_tangent(
+        &self,
+        be_trial: &Mat3,
+        history: &History,
+        pressure: Option<f64>,
+        dim: usize,
+    ) -> (Response, PointTangent) {
+        let cone = self.cone();
+        let st = cone.return_map(be_trial, history.eps_p, pressure);
+        let mut r = self.response(be_trial, history, &st);
+        let mut dtau = Tangent::zeros();
+        let mut dpi_law = ScalarTangent::default();
+        for k in 0..dim {
+            for l in 0..dim {
+                let (ds, dpi) = cone.linearise(&st, &basis(k, l), 0.0);
+                dtau.d[k][l] = if st.mixed { ds } else { ds + eye() * dpi };
+                dpi_law.d[k][l] = dpi;
+            }
+        }
+        let (dtau_dp, dpi_law_dp) = match pressure {
+            Some(p) => {
+                r.tau += eye() * p;
+                let (ds, dpi) = cone.linearise(&st, &Mat3::zeros(), 1.0);
+                (ds + eye(), dpi)
+            }
+            None => (Mat3::zeros(), 0.0),
+        };
+        (
+            r,
+            PointTangent {
+                dtau,
+                dpi_law,
+                dtau_dp,
+                dpi_law_dp,
+            },
+        )
+    }
+
+    fn bulk_modulus(&self) -> f64 {
+        self.elastic.bulk
+    }
+    fn shear_modulus(&self) -> f64 {
+        self.elastic.shear
+    }
+    fn stored_energy(&self, be: &Mat3) -> f64 {
+        self.elastic.energy(be)
+    }
+    fn symmetric_tangent(&self) -> bool {
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests;

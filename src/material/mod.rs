@@ -1,0 +1,215 @@
+//! Constitutive laws at finite strain, behind one trait.
+//!
+//! Every law here is written in the spatial, Kirchhoff-stress form of Simo & Hughes: the state of
+//! a material point is its elastic left Cauchy-Green tensor bᵉ (3×3, plane strain included) and
+//! its plastic history. A step of the solver hands the law the *trial* tensor
+//! bᵉ_tr = f bᵉ_n fᵀ (f = F_{n+1} F_n⁻¹, the incremental deformation gradient) and gets back the
+//! Kirchhoff stress τ, the updated history, and on request the consistent tangent — the
+//! directional derivative of τ along a spatial velocity gradient l (see [`crate::tensor`]).
+//!
+//! The volumetric and deviatoric responses are kept apart so that the two formulations share one
+//! law (seed eq. 7-9):
+//! - the law's own Kirchhoff mean stress π_law = K θ (θ = ln Jᵉ after the return, capped by any
+//!   tension cut-off) is what the continuity equation of the mixed formulation enforces;
+//! - the deviatoric stress s may depend on the mean stress (Drucker-Prager). In the irreducible
+//!   formulation that mean stress is π_law itself; in the mixed formulation it is the interpolated
+//!   nodal pressure π_h, passed in as `pressure`, and then τ = s(π_h) + π_h I.
+
+pub mod drucker_prager;
+pub mod neo_hookean;
+
+use crate::tensor::{Mat3, ScalarTangent, Tangent};
+pub use drucker_prager::DruckerPrager;
+pub use neo_hookean::NeoHookean;
+
+/// History carried by a material point between steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct History {
+    /// Elastic left Cauchy-Green tensor bᵉ (= F Fᵀ for a purely elastic law).
+    pub be: Mat3,
+    /// Accumulated equivalent plastic strain ε_p = Σ √(2/3) Δγ.
+    pub eps_p: f64,
+}
+
+impl History {
+    pub fn virgin() -> Self {
+        Self {
+            be: Mat3::identity(),
+            eps_p: 0.0,
+        }
+    }
+}
+
+/// Which branch of the stress update a point took.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Regime {
+    Elastic = 0,
+    /// Returned to the smooth part of the yield cone.
+    Plastic = 1,
+    /// Returned to the apex: no deviatoric stress, mean stress cut to the apex.
+    Apex = 2,
+}
+
+/// Result of a stress update at a trial state.
+#[derive(Clone, Copy, Debug)]
+pub struct Response {
+    /// Kirchhoff stress τ (with π_h as mean stress when a pressure was given).
+    pub tau: Mat3,
+    /// The law's own Kirchhoff mean stress π_law = K θ (tension cut-off applied).
+    pub pi_law: f64,
+    /// History to commit if this trial state is accepted.
+    pub history: History,
+    pub regime: Regime,
+}
+
+/// Consistent linearisation of a stress update.
+#[derive(Clone, Copy, Debug)]
+pub struct PointTangent {
+    /// dτ along e_k ⊗ e_l (pressure held fixed when one was given).
+    pub dtau: Tangent,
+    /// dπ_law along e_k ⊗ e_l.
+    pub dpi_law: ScalarTangent,
+    /// ∂τ/∂π_h (mixed formulation only; zero otherwise).
+    pub dtau_dp: Mat3,
+    /// ∂π_law/∂π_h (mixed formulation only; zero otherwise).
+    pub dpi_law_dp: f64,
+}
+
+/// A constitutive law: stress update, consistent tangent, stored energy.
+pub trait ConstitutiveLaw {
+    /// Stress update at a trial elastic left Cauchy-Green tensor.
+    /// `pressure`: the Kirchhoff mean stress imposed by the mixed formulation, if any.
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response;
+
+    /// Stress update and its consistent tangent (in-plane directions k, l < `dim`).
+    fn update_with_tangent(
+        &self,
+        be_trial: &Mat3,
+        history: &History,
+        pressure: Option<f64>,
+        dim: usize,
+    ) -> (Response, PointTangent);
+
+    /// Small-strain bulk modulus K (Pa).
+    fn bulk_modulus(&self) -> f64;
+    /// Small-strain shear modulus G (Pa).
+    fn shear_modulus(&self) -> f64;
+    /// Elastic stored energy per unit reference volume ψ(bᵉ) (J/m³).
+    fn stored_energy(&self, be: &Mat3) -> f64;
+    /// Whether the tangent is symmetric (hyperelastic or associative).
+    fn symmetric_tangent(&self) -> bool;
+}
+
+/// The laws selectable by name from a case file.
+#[derive(Clone, Debug)]
+pub enum Law {
+    NeoHookean(NeoHookean),
+    DruckerPrager(DruckerPrager),
+}
+
+impl Law {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Law::NeoHookean(_) => "neo_hookean",
+            Law::DruckerPrager(_) => "drucker_prager",
+        }
+    }
+}
+
+macro_rules! dispatch {
+    ($self:ident, $law:ident => $e:expr) => {
+        match $self {
+            Law::NeoHookean($law) => $e,
+            Law::DruckerPrager($law) => $e,
+        }
+    };
+}
+
+impl ConstitutiveLaw for Law {
+    #[inline]
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
+        dispatch!(self, l => l.update(be_trial, history, pressure))
+    }
+    #[inline]
+    fn update_with_tangent(
+        &self,
+        be_trial: &Mat3,
+        history: &History,
+        pressure: Option<f64>,
+        dim: usize,
+    ) -> (Response, PointTangent) {
+        dispatch!(self, l => l.update_with_tangent(be_trial, history, pressure, dim))
+    }
+    fn bulk_modulus(&self) -> f64 {
+        dispatch!(self, l => l.bulk_modulus())
+    }
+    fn shear_modulus(&self) -> f64 {
+        dispatch!(self, l => l.shear_modulus())
+    }
+    fn stored_energy(&self, be: &Mat3) -> f64 {
+        dispatch!(self, l => l.stored_energy(be))
+    }
+    fn symmetric_tangent(&self) -> bool {
+        dispatch!(self, l => l.symmetric_tangent())
+    }
+}
+
+/// A named material: density and constitutive law.
+#[derive(Clone, Debug)]
+pub struct Material {
+    pub name: String,
+    /// Reference mass density ρ₀ (kg/m³).
+    pub density: f64,
+    pub law: Law,
+}
+
+/// Bulk and shear moduli from Young's modulus and Poisson's ratio.
+pub fn moduli(youngs: f64, poisson: f64) -> (f64, f64) {
+    let bulk = youngs / (3.0 * (1.0 - 2.0 * poisson));
+    let shear = youngs / (2.0 * (1.0 + poisson));
+    (bulk, shear)
+}
+
+#[cfg(test)]
+pub(crate) mod testing {
+    //! Finite-difference checks shared by the laws' tests.
+    use super::*;
+    use crate::tensor::{basis, norm, perturb};
+
+    /// Largest relative error between the analytic tangent and central differences of the
+    /// stress update, over the in-plane directions (and the pressure, when given).
+    pub fn tangent_error<L: ConstitutiveLaw>(
+        law: &L,
+        be: &Mat3,
+        hist: &History,
+        pressure: Option<f64>,
+        dim: usize,
+    ) -> f64 {
+        let (r0, t) = law.update_with_tangent(be, hist, pressure, dim);
+        let scale = norm(&r0.tau).max(law.shear_modulus() * 1e-3);
+        let h = 1e-6;
+        let mut worst: f64 = 0.0;
+        for k in 0..dim {
+            for l in 0..dim {
+                let e = basis(k, l);
+                let rp = law.update(&perturb(be, &e, h), hist, pressure);
+                let rm = law.update(&perturb(be, &e, -h), hist, pressure);
+                let fd = (rp.tau - rm.tau) / (2.0 * h);
+                worst = worst.max(norm(&(fd - t.dtau.d[k][l])) / scale);
+                let fdp = (rp.pi_law - rm.pi_law) / (2.0 * h);
+                worst = worst.max((fdp - t.dpi_law.d[k][l]).abs() / scale);
+            }
+        }
+        if let Some(p) = pressure {
+            let hp = h * scale;
+            let rp = law.update(be, hist, Some(p + hp));
+            let rm = law.update(be, hist, Some(p - hp));
+            let fd = (rp.tau - rm.tau) / (2.0 * hp);
+            worst = worst.max(norm(&(fd - t.dtau_dp)));
+            let fdp = (rp.pi_law - rm.pi_law) / (2.0 * hp);
+            worst = worst.max((fdp - t.dpi_law_dp).abs());
+        }
+        worst
+    }
+}

@@ -1,0 +1,226 @@
+//! Neo-Hookean hyperelasticity with a logarithmic volumetric term (seed eq. 10-12).
+//!
+//! Free energy per unit reference volume, in terms of the (elastic) left Cauchy-Green tensor b:
+//!
+//! ```text
+//!   ψ(b) = U(J) + W(b̄) = ½ K ln²J + ½ G (tr b̄ − 3),    J = √det b,   b̄ = J^(−2/3) b   (10, 12)
+//! ```
+//!
+//! The Kirchhoff stress τ = 2 (∂ψ/∂b) b is
+//!
+//! ```text
+//!   τ = K ln J · I + G dev b̄                                                         (11)
+//! ```
+//!
+//! The seed prints ½G in eq. 11; differentiating ½G(tr b̄ − 3) gives G dev b̄ as in Simo & Hughes
+//! (1998, eq. 9.2.6). `stored_energy_is_the_potential_of_the_stress` checks this by finite
+//! differences of ψ.
+//!
+//! Linearisation along a spatial velocity gradient l (b → b + l b + b lᵀ):
+//!
+//! ```text
+//!   δ ln J = tr l
+//!   δb̄     = l b̄ + b̄ lᵀ − ⅔ (tr l) b̄
+//!   δs     = G dev δb̄,            s = G dev b̄
+//!   δμ̄    = ⅓ G tr δb̄,           μ̄ = ⅓ G tr b̄   (the effective shear modulus of the J2 return)
+//! ```
+
+use super::{ConstitutiveLaw, History, PointTangent, Regime, Response};
+use crate::tensor::{Mat3, ScalarTangent, Tangent, dev, eye, volumetric_split};
+
+/// Neo-Hookean elastic law (bulk modulus K, shear modulus G, both in Pa).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NeoHookean {
+    pub bulk: f64,
+    pub shear: f64,
+}
+
+/// Elastic trial quantities at a left Cauchy-Green tensor.
+#[derive(Clone, Copy, Debug)]
+pub struct ElasticTrial {
+    /// θ = ln J.
+    pub theta: f64,
+    /// b̄ = J^(−2/3) b.
+    pub bbar: Mat3,
+    /// s = G dev b̄.
+    pub s: Mat3,
+    /// μ̄ = G tr b̄ / 3.
+    pub mu_bar: f64,
+}
+
+/// Linearisation of [`ElasticTrial`] along one direction.
+#[derive(Clone, Copy, Debug)]
+pub struct ElasticTrialDerivative {
+    pub dtheta: f64,
+    pub ds: Mat3,
+    pub dmu_bar: f64,
+}
+
+impl NeoHookean {
+    pub fn from_youngs(youngs: f64, poisson: f64) -> Self {
+        let (bulk, shear) = super::moduli(youngs, poisson);
+        Self { bulk, shear }
+    }
+
+    /// Trial quantities at b.
+    #[inline]
+    pub fn trial(&self, b: &Mat3) -> ElasticTrial {
+        let (theta, scale) = volumetric_split(b);
+        let bbar = b * scale;
+        ElasticTrial {
+            theta,
+            bbar,
+            s: dev(&bbar) * self.shear,
+            mu_bar: self.shear * bbar.trace() / 3.0,
+        }
+    }
+
+    /// Directional derivative of the trial quantities along l.
+    #[inline]
+    pub fn trial_derivative(&self, t: &ElasticTrial, l: &Mat3) -> ElasticTrialDerivative {
+        let trl = l.trace();
+        let lb = l * t.bbar;
+        let dbbar = lb + lb.transpose() - t.bbar * (2.0 / 3.0 * trl);
+        ElasticTrialDerivative {
+            dtheta: trl,
+            ds: dev(&dbbar) * self.shear,
+            dmu_bar: self.shear * dbbar.trace() / 3.0,
+        }
+    }
+
+    /// ψ(b) of eq. 10.
+    pub fn energy(&self, b: &Mat3) -> f64 {
+        let (theta, scale) = volumetric_split(b);
+        0.5 * self.bulk * theta * theta + 0.5 * self.shear * (b.trace() * scale - 3.0)
+    }
+}
+
+impl ConstitutiveLaw for NeoHookean {
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
+        let t = self.trial(be_trial);
+        let pi_law = self.bulk * t.theta;
+        let pi = pressure.unwrap_or(pi_law);
+        Response {
+            tau: t.s + eye() * pi,
+            pi_law,
+            history: History {
+                be: *be_trial,
+                eps_p: history.eps_p,
+            },
+            regime: Regime::Elastic,
+        }
+    }
+
+    fn update_with_tangent(
+        &self,
+        be_trial: &Mat3,
+        history: &History,
+        pressure: Option<f64>,
+        dim: usize,
+    ) -> (Response, PointTangent) {
+        let r = self.update(be_trial, history, pressure);
+        let t = self.trial(be_trial);
+        let vol = if pressure.is_some() { 0.0 } else { self.bulk };
+        let dtau = Tangent::from_directions(dim, |l| {
+            let d = self.trial_derivative(&t, l);
+            d.ds + eye() * (vol * d.dtheta)
+        });
+        let dpi_law = ScalarTangent::from_directions(dim, |l| self.bulk * l.trace());
+        let dtau_dp = if pressure.is_some() {
+            eye()
+        } else {
+            Mat3::zeros()
+        };
+        (
+            r,
+            PointTangent {
+                dtau,
+                dpi_law,
+                dtau_dp,
+                dpi_law_dp: 0.0,
+            },
+        )
+    }
+
+    fn bulk_modulus(&self) -> f64 {
+        self.bulk
+    }
+    fn shear_modulus(&self) -> f64 {
+        self.shear
+    }
+    fn stored_energy(&self, be: &Mat3) -> f64 {
+        self.energy(be)
+    }
+    fn symmetric_tangent(&self) -> bool {
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::material::testing::tangent_error;
+    use crate::tensor::{basis, ddot, perturb, plane, push};
+
+    fn law() -> NeoHookean {
+        NeoHookean::from_youngs(200e3, 0.29)
+    }
+
+    fn states() -> Vec<Mat3> {
+        let fs = [
+            plane([[1.0, 0.0], [0.0, 1.0]]),
+            plane([[1.1, 0.2], [-0.05, 0.93]]),
+            plane([[0.7, -0.4], [0.3, 1.3]]),
+            plane([[1.6, 0.9], [0.0, 0.8]]),
+        ];
+        fs.iter().map(|f| push(f, &eye())).collect()
+    }
+
+    #[test]
+    fn stored_energy_is_the_potential_of_the_stress() {
+        // δψ = τ : l for every direction l (Kirchhoff stress power per reference volume).
+        // Central differences with h = 1e-6 are accurate to ~1e-10 relative.
+        let nh = law();
+        for b in states() {
+            let tau = nh.update(&b, &History::virgin(), None).tau;
+            for k in 0..3 {
+                for l in 0..3 {
+                    let e = basis(k, l);
+                    let h = 1e-6;
+                    let fd = (nh.energy(&perturb(&b, &e, h)) - nh.energy(&perturb(&b, &e, -h)))
+                        / (2.0 * h);
+                    assert!(
+                        (fd - ddot(&tau, &e)).abs() < 1e-7 * nh.shear,
+                        "{k}{l}: {fd} vs {}",
+                        tau[(k, l)]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_matches_central_differences() {
+        let nh = law();
+        for b in states() {
+            let e = tangent_error(&nh, &b, &History::virgin(), None, 2);
+            assert!(e < 1e-6, "irreducible tangent error {e}");
+            let e = tangent_error(&nh, &b, &History::virgin(), Some(-3.0e3), 2);
+            assert!(e < 1e-6, "mixed tangent error {e}");
+        }
+    }
+
+    #[test]
+    fn small_strain_limit_is_linear_elastic() {
+        // Uniaxial plane strain ε: σ_yy = (K + 4G/3) ε, σ_xx = σ_zz = (K − 2G/3) ε to O(ε²).
+        let nh = law();
+        let eps = 1e-7;
+        let b = push(&plane([[1.0, 0.0], [0.0, 1.0 + eps]]), &eye());
+        let tau = nh.update(&b, &History::virgin(), None).tau;
+        let m = nh.bulk + 4.0 * nh.shear / 3.0;
+        let lam = nh.bulk - 2.0 * nh.shear / 3.0;
+        assert!((tau[(1, 1)] / eps - m).abs() < 1e-5 * m);
+        assert!((tau[(0, 0)] / eps - lam).abs() < 1e-5 * m);
+        assert!((tau[(2, 2)] / eps - lam).abs() < 1e-5 * m);
+    }
+}

@@ -1,0 +1,78 @@
+//! What does not change during a run: the background mesh, the materials, the loads and the
+//! Dirichlet conditions on the grid.
+
+use crate::grid::Mesh;
+use crate::material::Material;
+
+/// Condition on one side of the grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SideCondition {
+    /// No condition.
+    Free,
+    /// No-slip: both displacement components fixed.
+    Fixed,
+    /// Slip (no penetration): the normal component fixed.
+    Slip,
+}
+
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub mesh: Mesh,
+    pub materials: Vec<Material>,
+    /// Body force per unit mass (m/s²).
+    pub gravity: [f64; 2],
+    /// Fixed displacement components per node.
+    pub fixed: Vec<[bool; 2]>,
+}
+
+impl Model {
+    /// A model with no Dirichlet conditions.
+    pub fn new(mesh: Mesh, materials: Vec<Material>, gravity: [f64; 2]) -> Self {
+        let fixed = vec![[false; 2]; mesh.n_nodes()];
+        Self {
+            mesh,
+            materials,
+            gravity,
+            fixed,
+        }
+    }
+
+    /// Apply a condition on a named side. Slip needs an axis-aligned side.
+    pub fn constrain(&mut self, side: &str, cond: SideCondition) -> Result<(), String> {
+        let s = self
+            .mesh
+            .side(side)
+            .ok_or_else(|| format!("the mesh has no side named `{side}`"))?;
+        let comps: Vec<usize> = match cond {
+            SideCondition::Free => vec![],
+            SideCondition::Fixed => vec![0, 1],
+            SideCondition::Slip => {
+                let n = s.normal;
+                if n[1].abs() < 1e-12 {
+                    vec![0]
+                } else if n[0].abs() < 1e-12 {
+                    vec![1]
+                } else {
+                    return Err(format!(
+                        "slip on side `{side}` needs an axis-aligned side (normal {n:?})"
+                    ));
+                }
+            }
+        };
+        for &node in &s.nodes.clone() {
+            for &c in &comps {
+                self.fixed[node as usize][c] = true;
+            }
+        }
+        Ok(())
+    }
+
+    /// Largest small-strain bulk modulus of the materials.
+    pub fn max_bulk_modulus(&self) -> f64 {
+        use crate::material::ConstitutiveLaw;
+        self.materials
+            .iter()
+            .map(|m| m.law.bulk_modulus())
+            .fold(0.0, f64::max)
+    }
+}

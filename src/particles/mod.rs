@@ -1,0 +1,93 @@
+//! Material points: storage (struct of arrays) and generation inside bodies.
+//!
+//! Each point carries mass, reference volume V₀, position, displacement, velocity, acceleration,
+//! deformation gradient F (3×3, plane strain), the constitutive history (bᵉ, ε_p), the Cauchy
+//! stress, the Kirchhoff mean stress π (the mixed formulation's pressure variable), the branch of
+//! its last stress update, and its material and body ids. The current volume is V = det F · V₀.
+
+pub mod generate;
+pub mod quadrature;
+
+use crate::material::History;
+use crate::tensor::Mat3;
+
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub x: Vec<[f64; 2]>,
+    pub u: Vec<[f64; 2]>,
+    pub v: Vec<[f64; 2]>,
+    pub a: Vec<[f64; 2]>,
+    pub mass: Vec<f64>,
+    pub volume0: Vec<f64>,
+    pub f: Vec<Mat3>,
+    pub history: Vec<History>,
+    /// Cauchy stress σ (Pa).
+    pub stress: Vec<Mat3>,
+    /// Kirchhoff mean stress π = J tr σ / 3 (Pa, tension positive).
+    pub mean_stress: Vec<f64>,
+    /// [`crate::material::Regime`] of the last stress update.
+    pub regime: Vec<u8>,
+    pub material: Vec<u16>,
+    pub body: Vec<u16>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Add an unstressed point at rest in its reference state.
+    pub fn push(
+        &mut self,
+        x: [f64; 2],
+        volume0: f64,
+        density: f64,
+        velocity: [f64; 2],
+        material: u16,
+        body: u16,
+    ) {
+        self.x.push(x);
+        self.u.push([0.0; 2]);
+        self.v.push(velocity);
+        self.a.push([0.0; 2]);
+        self.mass.push(density * volume0);
+        self.volume0.push(volume0);
+        self.f.push(Mat3::identity());
+        self.history.push(History::virgin());
+        self.stress.push(Mat3::zeros());
+        self.mean_stress.push(0.0);
+        self.regime.push(0);
+        self.material.push(material);
+        self.body.push(body);
+    }
+
+    /// Current volume V = det F V₀.
+    #[inline]
+    pub fn volume(&self, p: usize) -> f64 {
+        self.f[p].determinant() * self.volume0[p]
+    }
+
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+}
+
+impl Particles {
+    /// Add the points of a body.
+    pub fn add_body(
+        &mut self,
+        seeds: &[generate::Seed],
+        density: f64,
+        velocity: [f64; 2],
+        material: u16,
+        body: u16,
+    ) {
+        for s in seeds {
+            self.push(s.x, s.volume, density, velocity, material, body);
+        }
+    }
+}

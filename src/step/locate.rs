@@ -1,0 +1,81 @@
+//! Phase 1: locate every material point in the background mesh and group the points by element.
+//!
+//! The grouping is a stable counting sort by element id: within an element the points keep their
+//! storage order. Every later loop runs over elements in increasing id and over their points in
+//! that order, so all sums are done in one fixed order whatever the thread count.
+
+use crate::grid::{Mesh, Shape};
+use rayon::prelude::*;
+
+#[derive(Clone, Debug, Default)]
+pub struct Located {
+    /// Element of each point.
+    pub elem: Vec<u32>,
+    /// Shape functions and reference-grid gradients at each point.
+    pub shape: Vec<Shape>,
+    /// Point ids grouped by element.
+    pub order: Vec<u32>,
+    /// Elements holding at least one point, in increasing id.
+    pub active: Vec<u32>,
+    /// Points of active element k: `order[start[k]..start[k + 1]]`.
+    pub start: Vec<u32>,
+}
+
+/// A point outside the mesh.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outside {
+    pub particle: usize,
+    pub x: [f64; 2],
+}
+
+pub fn locate(mesh: &Mesh, x: &[[f64; 2]], out: &mut Located) -> Result<(), Outside> {
+    let n = x.len();
+    out.elem.resize(n, 0);
+    out.shape.resize(n, Shape::default());
+    let found: Result<(), Outside> = out
+        .elem
+        .par_iter_mut()
+        .zip(out.shape.par_iter_mut())
+        .enumerate()
+        .try_for_each(|(p, (e, s))| match mesh.locate(x[p]) {
+            Some((el, sh)) => {
+                *e = el;
+                *s = sh;
+                Ok(())
+            }
+            None => Err(Outside {
+                particle: p,
+                x: x[p],
+            }),
+        });
+    if found.is_err() {
+        // Report the first point (in storage order) that left, whichever thread saw one first.
+        let p = (0..n).find(|&p| mesh.locate(x[p]).is_none()).unwrap_or(0);
+        return Err(Outside {
+            particle: p,
+            x: x[p],
+        });
+    }
+    let ne = mesh.n_elements();
+    let mut count = vec![0u32; ne + 1];
+    for &e in &out.elem {
+        count[e as usize + 1] += 1;
+    }
+    out.active.clear();
+    out.start.clear();
+    out.start.push(0);
+    for e in 0..ne {
+        if count[e + 1] > 0 {
+            out.active.push(e as u32);
+            out.start.push(out.start.last().unwrap() + count[e + 1]);
+        }
+        count[e + 1] += count[e];
+    }
+    out.order.resize(n, 0);
+    for (p, &e) in out.elem.iter().enumerate() {
+        let slot = &mut count[e as usize];
+        out.order[*slot as usize] = p as u32;
+        *slot += 1;
+    }
+    Ok(())
+}

@@ -1,0 +1,285 @@
+//! One implicit MPM step (theory.md §1), as its phases:
+//!
+//! 1. [`locate`] — find every material point's element; group points by element;
+//! 2. [`p2g`] — reset the grid, project mass, velocity, acceleration, weight (and pressure);
+//! 3. equations — number the free unknowns of the active nodes; reuse or rebuild the sparsity
+//!    pattern and scatter maps;
+//! 4. [`newton`] — solve the linearised momentum balance (and continuity) for Δu (and π), with
+//!    the [`time_scheme`] on the nodes and [`assemble`] for residual and tangent;
+//! 5. [`g2p`] — move the points, update their velocity, deformation and stress; the grid resets.
+//!
+//! A step either completes and commits, or fails and leaves the particles untouched, so the
+//! caller can cut the time step and retry.
+
+pub mod assemble;
+pub mod g2p;
+pub mod locate;
+pub mod newton;
+pub mod p2g;
+pub mod settings;
+pub mod time_scheme;
+
+pub use settings::{Formulation, StepSettings, TimeScheme};
+
+use crate::linalg::{DofMap, LinearSolver, Pattern, Scatter, make_solver};
+use crate::material::ConstitutiveLaw;
+use crate::model::Model;
+use crate::particles::Particles;
+use assemble::{AssemblyBuffers, AssemblyInput};
+use locate::Located;
+use newton::{Equation, NewtonInput, NewtonWork};
+use p2g::NodalFields;
+use std::time::Instant;
+use time_scheme::Integrator;
+
+/// Why a step failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StepError {
+    #[error("material point {particle} at ({:.6}, {:.6}) m left the background grid", x[0], x[1])]
+    OutsideGrid { particle: usize, x: [f64; 2] },
+    #[error("Newton did not converge in {iterations} iterations (|r|/F = {residual:.3e})")]
+    NotConverged { iterations: usize, residual: f64 },
+    #[error("Newton diverged at iteration {iteration} (|r| = {residual:.3e})")]
+    Diverged { iteration: usize, residual: f64 },
+    #[error("an element inverted at Newton iteration {iteration} (det f = {det:.3e})")]
+    Inverted { iteration: usize, det: f64 },
+    #[error("linear solve failed at Newton iteration {iteration}: {message}")]
+    Linear { iteration: usize, message: String },
+}
+
+impl StepError {
+    /// Whether a smaller time step may succeed.
+    pub fn is_recoverable(&self) -> bool {
+        !matches!(self, StepError::OutsideGrid { .. })
+    }
+}
+
+/// Wall time of each phase (seconds).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct PhaseTimes {
+    pub locate: f64,
+    pub p2g: f64,
+    pub equations: f64,
+    pub assemble: f64,
+    pub solve: f64,
+    pub g2p: f64,
+}
+
+impl std::ops::AddAssign for PhaseTimes {
+    fn add_assign(&mut self, o: Self) {
+        self.locate += o.locate;
+        self.p2g += o.p2g;
+        self.equations += o.equations;
+        self.assemble += o.assemble;
+        self.solve += o.solve;
+        self.g2p += o.g2p;
+    }
+}
+
+impl PhaseTimes {
+    pub fn total(&self) -> f64 {
+        self.locate + self.p2g + self.equations + self.assemble + self.solve + self.g2p
+    }
+}
+
+/// What a completed step did.
+#[derive(Clone, Debug, Default)]
+pub struct StepReport {
+    pub dt: f64,
+    pub newton: newton::NewtonReport,
+    /// Free equations of the step.
+    pub unknowns: usize,
+    pub active_nodes: usize,
+    pub times: PhaseTimes,
+}
+
+/// The equation system of a set of active elements, kept while that set is unchanged.
+struct System {
+    active: Vec<u32>,
+    dofs: DofMap,
+    pattern: Pattern,
+    scatter: Scatter,
+    eq: Vec<Equation>,
+}
+
+/// Advances particles in time; holds every buffer that lives from step to step.
+pub struct Stepper {
+    pub settings: StepSettings,
+    located: Located,
+    nodal: NodalFields,
+    system: Option<System>,
+    solver: Box<dyn LinearSolver>,
+    buffers: AssemblyBuffers,
+    work: NewtonWork,
+    du: Vec<[f64; 2]>,
+    pi: Vec<f64>,
+    a_new: Vec<[f64; 2]>,
+}
+
+impl Stepper {
+    pub fn new(settings: StepSettings) -> Self {
+        Self {
+            settings,
+            located: Located::default(),
+            nodal: NodalFields::default(),
+            system: None,
+            solver: make_solver(settings.linear_solver),
+            buffers: AssemblyBuffers::default(),
+            work: NewtonWork::default(),
+            du: Vec::new(),
+            pi: Vec::new(),
+            a_new: Vec::new(),
+        }
+    }
+
+    /// The nodal fields of the last step (for output).
+    pub fn nodal(&self) -> &NodalFields {
+        &self.nodal
+    }
+
+    /// Nodal pressure (Kirchhoff mean stress) of the last converged step.
+    pub fn nodal_pressure(&self) -> &[f64] {
+        &self.pi
+    }
+
+    /// Advance by dt. On error the particles are unchanged.
+    pub fn step(
+        &mut self,
+        model: &Model,
+        particles: &mut Particles,
+        dt: f64,
+    ) -> Result<StepReport, StepError> {
+        let mesh = &model.mesh;
+        let mixed = self.settings.formulation == Formulation::Mixed;
+        let mut times = PhaseTimes::default();
+
+        let t = Instant::now();
+        locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| {
+            StepError::OutsideGrid {
+                particle: o.particle,
+                x: o.x,
+            }
+        })?;
+        times.locate = t.elapsed().as_secs_f64();
+
+        let t = Instant::now();
+        p2g::p2g(
+            mesh,
+            particles,
+            &self.located,
+            model.gravity,
+            &model.fixed,
+            &mut self.nodal,
+        );
+        times.p2g = t.elapsed().as_secs_f64();
+
+        let t = Instant::now();
+        let ndn = if mixed { 3 } else { 2 };
+        let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
+        let reuse = self
+            .system
+            .as_ref()
+            .is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
+        if !reuse {
+            let elements = self
+                .located
+                .active
+                .iter()
+                .map(|&e| mesh.element(e as usize));
+            let (pattern, scatter) = Pattern::build(elements, mesh.kind.nodes(), &dofs);
+            let mut eq = vec![(0u32, 0u8); dofs.n_free];
+            for node in 0..mesh.n_nodes() {
+                for c in 0..ndn {
+                    let g = dofs.get(node as u32, c);
+                    if g != crate::linalg::NONE {
+                        eq[g as usize] = (node as u32, c as u8);
+                    }
+                }
+            }
+            self.system = Some(System {
+                active: self.located.active.clone(),
+                dofs,
+                pattern,
+                scatter,
+                eq,
+            });
+        }
+        let system = self.system.as_ref().unwrap();
+        times.equations = t.elapsed().as_secs_f64();
+
+        let integ = Integrator::new(self.settings.scheme, dt);
+        let nn = mesh.n_nodes();
+        self.du.clear();
+        self.du.resize(nn, [0.0; 2]);
+        for &(node, c) in &system.eq {
+            let (node, c) = (node as usize, c as usize);
+            if c < 2 {
+                self.du[node][c] = integ.predictor(self.nodal.v[node][c], self.nodal.a[node][c]);
+            }
+        }
+        self.pi.clear();
+        self.pi.extend_from_slice(&self.nodal.pi);
+
+        let symmetric = !mixed && model.materials.iter().all(|m| m.law.symmetric_tangent());
+        let input = NewtonInput {
+            asm: AssemblyInput {
+                mesh,
+                particles,
+                materials: &model.materials,
+                located: &self.located,
+                scatter: &system.scatter,
+                mixed,
+                stabilization: self.settings.stabilization,
+            },
+            pattern: &system.pattern,
+            eq: &system.eq,
+            nodal: &self.nodal,
+            integ: &integ,
+            settings: &self.settings,
+            symmetric,
+            pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
+        };
+        let report = newton::solve(
+            &input,
+            self.solver.as_mut(),
+            &mut self.buffers,
+            &mut self.work,
+            &mut self.du,
+            &mut self.pi,
+        )?;
+        times.assemble = report.assemble_s;
+        times.solve = report.solve_s;
+
+        let t = Instant::now();
+        self.a_new.clear();
+        self.a_new.resize(nn, [0.0; 2]);
+        for &(node, c) in &system.eq {
+            let (node, c) = (node as usize, c as usize);
+            if c < 2 {
+                self.a_new[node][c] = integ.acceleration(
+                    self.du[node][c],
+                    self.nodal.v[node][c],
+                    self.nodal.a[node][c],
+                );
+            }
+        }
+        g2p::g2p(
+            mesh,
+            particles,
+            &self.located,
+            &self.buffers.trial,
+            &self.du,
+            &self.a_new,
+            &integ,
+        );
+        times.g2p = t.elapsed().as_secs_f64();
+
+        Ok(StepReport {
+            dt,
+            newton: report,
+            unknowns: system.pattern.n,
+            active_nodes: self.nodal.active.iter().filter(|&&a| a).count(),
+            times,
+        })
+    }
+}

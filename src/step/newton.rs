@@ -1,0 +1,156 @@
+//! Phase 3: Newton-Raphson on the nodal increments (and pressures) of one step.
+//!
+//! Residual of the free displacement equations (theory.md §1.3),
+//! `r = f_int(Δu) − f_ext + M [(1 − α_m) a_{n+1}(Δu) + α_m a_n]`, and of the pressure equations
+//! (mixed) the continuity residual of [`crate::formulation::mixed`]. The tangent is the consistent
+//! one, so convergence is quadratic near the solution.
+//!
+//! Convergence: ‖r_u‖ ≤ max(rel_tol · F, abs_tol) where F is the step's force scale, the largest
+//! of ‖f_int‖, ‖f_ext‖ and ‖inertia‖ at the first iterate; the pressure residual is made a force
+//! (× K_max/h) and meets the same test. The first iterate is the constant-acceleration predictor
+//! Δu = Δt v_n + ½ Δt² a_n.
+
+use super::StepError;
+use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
+use super::p2g::NodalFields;
+use super::settings::StepSettings;
+use super::time_scheme::Integrator;
+use crate::linalg::{LinearSolver, Pattern, SystemMatrix};
+use std::time::Instant;
+
+/// Free equation → (node, component); component 2 is the pressure.
+pub type Equation = (u32, u8);
+
+pub struct NewtonInput<'a> {
+    pub asm: AssemblyInput<'a>,
+    pub pattern: &'a Pattern,
+    pub eq: &'a [Equation],
+    pub nodal: &'a NodalFields,
+    pub integ: &'a Integrator,
+    pub settings: &'a StepSettings,
+    pub symmetric: bool,
+    /// Factor turning a continuity residual into a force (K_max / h).
+    pub pressure_scale: f64,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct NewtonReport {
+    /// Newton corrections solved for (0: the predictor already satisfied the tolerance).
+    pub iterations: usize,
+    /// ‖r‖ / F at each iterate (displacement and scaled pressure equations together).
+    pub residuals: Vec<f64>,
+    /// Force scale F of the step.
+    pub force_scale: f64,
+    pub linear_iterations: usize,
+    pub analysed: bool,
+    pub assemble_s: f64,
+    pub solve_s: f64,
+}
+
+#[derive(Default)]
+pub struct NewtonWork {
+    r: Vec<f64>,
+    values: Vec<f64>,
+    rhs: Vec<f64>,
+    delta: Vec<f64>,
+}
+
+/// Iterate from the current `du`, `pi` (all mesh nodes) to convergence.
+pub fn solve(
+    inp: &NewtonInput<'_>,
+    solver: &mut dyn LinearSolver,
+    buf: &mut AssemblyBuffers,
+    work: &mut NewtonWork,
+    du: &mut [[f64; 2]],
+    pi: &mut [f64],
+) -> Result<NewtonReport, StepError> {
+    let n = inp.pattern.n;
+    let s = inp.settings;
+    work.r.resize(n, 0.0);
+    work.values.resize(inp.pattern.nnz(), 0.0);
+    work.rhs.resize(n, 0.0);
+    work.delta.resize(n, 0.0);
+    let mut rep = NewtonReport::default();
+    let nodal = inp.nodal;
+    let mut scale = 0.0f64;
+    for it in 0..=s.max_iterations {
+        let t0 = Instant::now();
+        assemble(&inp.asm, du, pi, true, buf, &mut work.r, &mut work.values).map_err(|e| {
+            StepError::Inverted {
+                iteration: it,
+                det: e.det,
+            }
+        })?;
+        let (mut fi, mut fe, mut fm, mut res) = (0.0, 0.0, 0.0, 0.0);
+        for (g, &(node, c)) in inp.eq.iter().enumerate() {
+            let (node, c) = (node as usize, c as usize);
+            if c < 2 {
+                let m = nodal.mass[node];
+                let f_int = work.r[g];
+                let f_ext = nodal.f_ext[node][c];
+                let inertia = inp
+                    .integ
+                    .inertia(m, du[node][c], nodal.v[node][c], nodal.a[node][c]);
+                work.r[g] = f_int - f_ext + inertia;
+                work.values[inp.pattern.diag[g]] += inp.integ.inertia_stiffness(m);
+                fi += f_int * f_int;
+                fe += f_ext * f_ext;
+                fm += inertia * inertia;
+                res += work.r[g] * work.r[g];
+            } else {
+                res += (work.r[g] * inp.pressure_scale).powi(2);
+            }
+        }
+        rep.assemble_s += t0.elapsed().as_secs_f64();
+        let res = res.sqrt();
+        if it == 0 {
+            scale = fi.sqrt().max(fe.sqrt()).max(fm.sqrt());
+            rep.force_scale = scale;
+        }
+        let rel = res / scale.max(f64::MIN_POSITIVE);
+        rep.residuals.push(rel);
+        if s.verbose {
+            eprintln!("    newton {it:2}: |r| = {res:.4e}  |r|/F = {rel:.4e}");
+        }
+        if !res.is_finite() || (it > 0 && res > 1e8 * scale.max(s.abs_tol)) {
+            return Err(StepError::Diverged {
+                iteration: it,
+                residual: res,
+            });
+        }
+        if res <= (s.rel_tol * scale).max(s.abs_tol) {
+            rep.iterations = it;
+            return Ok(rep);
+        }
+        if it == s.max_iterations {
+            break;
+        }
+        let t1 = Instant::now();
+        work.rhs.iter_mut().zip(&work.r).for_each(|(b, r)| *b = -r);
+        let a = SystemMatrix {
+            pattern: inp.pattern,
+            values: &work.values,
+            symmetric: inp.symmetric,
+        };
+        let stats = solver
+            .solve(a, &work.rhs, &mut work.delta)
+            .map_err(|e| StepError::Linear {
+                iteration: it,
+                message: e.to_string(),
+            })?;
+        rep.linear_iterations += stats.iterations;
+        rep.analysed |= stats.analysed;
+        for (g, &(node, c)) in inp.eq.iter().enumerate() {
+            if c < 2 {
+                du[node as usize][c as usize] += work.delta[g];
+            } else {
+                pi[node as usize] += work.delta[g];
+            }
+        }
+        rep.solve_s += t1.elapsed().as_secs_f64();
+    }
+    Err(StepError::NotConverged {
+        iterations: s.max_iterations,
+        residual: *rep.residuals.last().unwrap_or(&f64::NAN),
+    })
+}

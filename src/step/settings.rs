@@ -1,0 +1,55 @@
+//! Parameters of the implicit step, with the defaults a case file gets when it is silent.
+
+use crate::linalg::LinearSolverKind;
+
+/// The two formulations of the seed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// Displacement only (seed eq. 5).
+    Irreducible,
+    /// Displacement and pressure with PPP stabilisation (seed eq. 7-9).
+    Mixed,
+}
+
+/// Time integration on the nodes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TimeScheme {
+    /// Newmark trapezoidal rule, β = 1/4, γ = 1/2: second order, no numerical damping.
+    Newmark,
+    /// Bossak-Newmark with α_m ≤ 0: β = (1 − α_m)²/4, γ = 1/2 − α_m; damps high frequencies.
+    Bossak { alpha_m: f64 },
+    /// No inertia: each step solves static equilibrium (velocities and accelerations are zero).
+    QuasiStatic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepSettings {
+    pub formulation: Formulation,
+    pub scheme: TimeScheme,
+    /// Newton iterations before a step is declared failed.
+    pub max_iterations: usize,
+    /// Relative tolerance on the residual norm (relative to the step's force scale).
+    pub rel_tol: f64,
+    /// Absolute tolerance on the residual norm (N/m).
+    pub abs_tol: f64,
+    /// PPP stabilisation factor: α = stabilization / G.
+    pub stabilization: f64,
+    pub linear_solver: LinearSolverKind,
+    /// Print every Newton iteration.
+    pub verbose: bool,
+}
+
+impl Default for StepSettings {
+    fn default() -> Self {
+        Self {
+            formulation: Formulation::Irreducible,
+            scheme: TimeScheme::Newmark,
+            max_iterations: 20,
+            rel_tol: 1e-6,
+            abs_tol: 1e-9,
+            stabilization: 1.0,
+            linear_solver: LinearSolverKind::Direct,
+            verbose: false,
+        }
+    }
+}

@@ -1,0 +1,160 @@
+//! Small tensor helpers on 3×3 matrices.
+//!
+//! Plane strain is carried in full 3×3 tensors: the in-plane block holds the 2D kinematics, the
+//! out-of-plane stretch is 1 (F₃₃ = 1, F₁₃ = F₂₃ = 0), and the out-of-plane components of the
+//! stress and of the elastic left Cauchy-Green tensor bᵉ are kept because plasticity needs them.
+//!
+//! Tangents are *directional derivatives along a spatial velocity gradient* l: for a stress
+//! update τ(bᵉ_tr), perturbing the current deformation to (I + ε l)·F gives
+//! bᵉ_tr → (I + ε l) bᵉ_tr (I + ε l)ᵀ, and `dτ[l] = d/dε τ |₀`. Storing dτ along the basis
+//! directions l = e_k ⊗ e_l gives the fourth-order tensor A_ijkl used in assembly.
+
+pub type Mat3 = nalgebra::Matrix3<f64>;
+pub type Vec2 = nalgebra::Vector2<f64>;
+
+/// The identity.
+#[inline]
+pub fn eye() -> Mat3 {
+    Mat3::identity()
+}
+
+/// Deviatoric part, dev a = a − (tr a / 3) I.
+#[inline]
+pub fn dev(a: &Mat3) -> Mat3 {
+    let m = a.trace() / 3.0;
+    let mut d = *a;
+    d[(0, 0)] -= m;
+    d[(1, 1)] -= m;
+    d[(2, 2)] -= m;
+    d
+}
+
+/// Double contraction a : b = Σ a_ij b_ij.
+#[inline]
+pub fn ddot(a: &Mat3, b: &Mat3) -> f64 {
+    a.component_mul(b).sum()
+}
+
+/// The basis direction e_k ⊗ e_l.
+#[inline]
+pub fn basis(k: usize, l: usize) -> Mat3 {
+    let mut e = Mat3::zeros();
+    e[(k, l)] = 1.0;
+    e
+}
+
+/// Plane-strain deformation gradient from an in-plane 2×2 block (F₃₃ = 1).
+#[inline]
+pub fn plane(f2: [[f64; 2]; 2]) -> Mat3 {
+    Mat3::new(
+        f2[0][0], f2[0][1], 0.0, f2[1][0], f2[1][1], 0.0, 0.0, 0.0, 1.0,
+    )
+}
+
+/// Push a symmetric tensor forward: f a fᵀ.
+#[inline]
+pub fn push(f: &Mat3, a: &Mat3) -> Mat3 {
+    f * a * f.transpose()
+}
+
+/// Symmetrise (guards stored symmetric tensors against round-off drift).
+#[inline]
+pub fn sym(a: &Mat3) -> Mat3 {
+    (a + a.transpose()) * 0.5
+}
+
+/// Spatial tangent of a stress update: `d[k][l]` = dτ along e_k ⊗ e_l, for k, l < dim.
+#[derive(Clone, Copy, Debug)]
+pub struct Tangent {
+    pub d: [[Mat3; 3]; 3],
+}
+
+impl Tangent {
+    pub fn zeros() -> Self {
+        Self {
+            d: [[Mat3::zeros(); 3]; 3],
+        }
+    }
+
+    /// Fill the tangent from a directional-derivative function.
+    pub fn from_directions(dim: usize, mut along: impl FnMut(&Mat3) -> Mat3) -> Self {
+        let mut t = Self::zeros();
+        for k in 0..dim {
+            for l in 0..dim {
+                t.d[k][l] = along(&basis(k, l));
+            }
+        }
+        t
+    }
+
+    /// Contract with a general direction l (only the in-plane entries of l are used).
+    pub fn apply(&self, dim: usize, l: &Mat3) -> Mat3 {
+        let mut out = Mat3::zeros();
+        for k in 0..dim {
+            for m in 0..dim {
+                out += self.d[k][m] * l[(k, m)];
+            }
+        }
+        out
+    }
+}
+
+/// Derivative of a scalar along the basis directions, `d[k][l]`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScalarTangent {
+    pub d: [[f64; 3]; 3],
+}
+
+impl ScalarTangent {
+    pub fn from_directions(dim: usize, mut along: impl FnMut(&Mat3) -> f64) -> Self {
+        let mut t = Self::default();
+        for k in 0..dim {
+            for l in 0..dim {
+                t.d[k][l] = along(&basis(k, l));
+            }
+        }
+        t
+    }
+}
+
+/// Right-perturbed trial state: (I + ε l) b (I + ε l)ᵀ. Used by finite-difference checks.
+pub fn perturb(b: &Mat3, l: &Mat3, eps: f64) -> Mat3 {
+    let f = eye() + l * eps;
+    push(&f, b)
+}
+
+/// Determinant-one isochoric part scale J^(-2/3) and ln J of a left Cauchy-Green tensor b (det b = J²).
+#[inline]
+pub fn volumetric_split(b: &Mat3) -> (f64, f64) {
+    let det = b.determinant();
+    let theta = 0.5 * det.ln();
+    let scale = (-2.0 / 3.0 * theta).exp();
+    (theta, scale)
+}
+
+/// Frobenius norm.
+#[inline]
+pub fn norm(a: &Mat3) -> f64 {
+    ddot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dev_is_traceless() {
+        let a = Mat3::new(1.0, 2.0, 0.0, 2.0, -3.0, 0.5, 0.0, 0.5, 7.0);
+        assert!(dev(&a).trace().abs() < 1e-14);
+        assert!((ddot(&a, &eye()) - a.trace()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn volumetric_split_gives_unit_determinant() {
+        let f = plane([[1.2, 0.3], [-0.1, 0.9]]);
+        let b = push(&f, &eye());
+        let (theta, s) = volumetric_split(&b);
+        assert!((theta - f.determinant().ln()).abs() < 1e-14);
+        assert!(((b * s).determinant() - 1.0).abs() < 1e-13);
+    }
+}

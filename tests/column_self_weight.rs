@@ -1,0 +1,141 @@
+//! Column under self-weight with rollers on the base and sides (benchmarks.md, volumetric
+//! locking §1): uniaxial strain, exact in the reference coordinate Y,
+//!     σ_yy(λ(Y)) = −ρ₀ g (H₀ − Y),    u(Y) = ∫₀^Y (λ − 1) dY'.
+//! For the Neo-Hookean law of seed eq. 10-11 under F = diag(1, λ, 1):
+//!     σ_yy = [K ln λ + ⅔ G λ^(−2/3) (λ² − 1)] / λ.
+
+mod common;
+use common::*;
+use talus::grid::{Diagonal, ElementKind};
+use talus::material::{ConstitutiveLaw, Law};
+use talus::model::{Model, SideCondition};
+use talus::particles::Particles;
+use talus::step::{StepSettings, Stepper, TimeScheme};
+
+const RHO: f64 = 2000.0;
+const G: f64 = 9.81;
+const H0: f64 = 1.0;
+const W: f64 = 0.25;
+
+fn sigma_yy(k: f64, g: f64, lam: f64) -> f64 {
+    (k * lam.ln() + 2.0 / 3.0 * g * lam.powf(-2.0 / 3.0) * (lam * lam - 1.0)) / lam
+}
+
+/// Stretch at reference height Y (Newton on σ_yy(λ) = −ρ g (H₀ − Y)).
+fn stretch(k: f64, g: f64, y: f64) -> f64 {
+    let target = -RHO * G * (H0 - y);
+    let mut lam = 1.0;
+    for _ in 0..100 {
+        let h = 1e-7;
+        let f = sigma_yy(k, g, lam) - target;
+        let df = (sigma_yy(k, g, lam + h) - sigma_yy(k, g, lam - h)) / (2.0 * h);
+        lam -= f / df;
+        if f.abs() < 1e-12 * RHO * G * H0 {
+            break;
+        }
+    }
+    lam
+}
+
+/// Analytic displacement at reference height Y (Gauss-Legendre, 64 panels of 5 points).
+fn exact_u(k: f64, g: f64, y: f64) -> f64 {
+    let (x, w) = talus::particles::quadrature::gauss_legendre(5).unwrap();
+    let panels = 64;
+    let hp = y / panels as f64;
+    let mut s = 0.0;
+    for i in 0..panels {
+        for (xi, wi) in x.iter().zip(&w) {
+            let yy = (i as f64 + 0.5 * (1.0 + xi)) * hp;
+            s += 0.5 * hp * wi * (stretch(k, g, yy) - 1.0);
+        }
+    }
+    s
+}
+
+/// Settle the column; returns the relative error of the top points' displacement.
+fn settle(
+    n: usize,
+    kind: ElementKind,
+    ppc: usize,
+    scheme: TimeScheme,
+    steps: usize,
+    dt: f64,
+) -> (f64, f64) {
+    let h = H0 / n as f64;
+    let mesh = grid([0.0, 0.0], [W, 1.25 * H0], h, kind, Diagonal::Right);
+    // E = 150 kPa, ν = 0.3: about 10% compression at the base (large strain).
+    let mat = neo_hookean(RHO, 150e3, 0.3);
+    let (k, g) = match &mat.law {
+        Law::NeoHookean(nh) => (nh.bulk_modulus(), nh.shear_modulus()),
+        _ => unreachable!(),
+    };
+    let mut model = Model::new(mesh, vec![mat], [0.0, -G]);
+    constrain(
+        &mut model,
+        &[
+            ("left", SideCondition::Slip),
+            ("right", SideCondition::Slip),
+            ("bottom", SideCondition::Slip),
+        ],
+    );
+    let mut p = Particles::default();
+    fill_rectangle(&model, &mut p, [0.0, 0.0], [W, H0], h, ppc, [0.0, 0.0]);
+    let x0 = p.x.clone();
+    let mut stepper = Stepper::new(StepSettings {
+        scheme,
+        rel_tol: 1e-9,
+        max_iterations: 30,
+        ..Default::default()
+    });
+    for _ in 0..steps {
+        stepper.step(&model, &mut p, dt).expect("step");
+    }
+    let ytop = x0.iter().map(|x| x[1]).fold(0.0, f64::max);
+    let u_exact_top = exact_u(k, g, ytop);
+    let mut err_top: f64 = 0.0;
+    let mut err_max: f64 = 0.0;
+    for (i, x) in x0.iter().enumerate() {
+        let e = (p.u[i][1] - exact_u(k, g, x[1])).abs() / u_exact_top.abs();
+        err_max = err_max.max(e);
+        if (x[1] - ytop).abs() < 1e-12 {
+            err_top = err_top.max(e);
+        }
+    }
+    (err_top, err_max)
+}
+
+#[test]
+fn static_settlement_converges_to_the_large_strain_solution() {
+    // One quasi-static load step from the reference state is the static solution of the
+    // discretisation (points at their quadrature positions): second-order convergence.
+    for (kind, ppc) in [(ElementKind::Quad4, 4), (ElementKind::Tri3, 6)] {
+        let mut errors = Vec::new();
+        for n in [8, 16, 32] {
+            let (top, max) = settle(n, kind, ppc, TimeScheme::QuasiStatic, 1, 1.0);
+            eprintln!("{kind:?} n = {n:3}: top error {top:.3e}, max error {max:.3e}");
+            errors.push(top);
+        }
+        let p = orders(&errors);
+        eprintln!("{kind:?} observed orders {p:?}");
+        // Decreasing under refinement, below 1% on the finest grid, and at least first order
+        // (linear elements: O(h²) expected; measured 2.0 for Q4 and 1.6 for T3).
+        assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
+        assert!(errors[2] < 0.01, "{errors:?}");
+        assert!(p.iter().all(|&o| o > 1.0), "order {p:?}");
+    }
+}
+
+#[test]
+fn remapping_after_motion_keeps_the_known_mpm_quadrature_error() {
+    // Further steps re-map the moved points onto the reset grid: points that crossed a cell
+    // boundary change the particle quadrature, a known O(1) error of linear-basis MPM (Steffen,
+    // Kirby & Berzins, IJNME 76 (2008) 922). The settled displacement then deviates by 1-2.5%
+    // for 8-64 cells over the height (measured), without converging. This guards that bound;
+    // GIMP/CPDI-type shape functions would be needed to remove it.
+    for n in [8, 32] {
+        let (top, _) = settle(n, ElementKind::Quad4, 4, TimeScheme::QuasiStatic, 5, 1.0);
+        let (ttop, _) = settle(n, ElementKind::Tri3, 6, TimeScheme::QuasiStatic, 5, 1.0);
+        eprintln!("n = {n}: after 5 steps top error Q4 {top:.3e}, T3 {ttop:.3e}");
+        assert!(top < 0.03 && ttop < 0.03, "{top} {ttop}");
+    }
+}
