@@ -4,11 +4,18 @@
 //! [`grid`] (background mesh) + [`particles`] (material points) + [`material`] (constitutive laws)
 //! → [`step`] (one implicit step, as phases) with [`formulation`] (the point contributions of the
 //! irreducible and mixed forms) and [`linalg`] (equations and solvers).
+pub mod bench;
+pub mod case;
 pub mod formulation;
 pub mod grid;
 pub mod linalg;
 pub mod material;
+pub mod measure;
 pub mod model;
+pub mod output;
 pub mod particles;
+pub mod plot;
+pub mod run;
+pub mod simulation;
 pub mod step;
 pub mod tensor;

@@ -1,1 +1,314 @@
-fn main() {}
+//! The `talus` command line: parsing and printing only; the work is in the library.
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use talus::case::{Case, build};
+use talus::run::{Progress, RunOptions, Summary, run};
+use talus::simulation::{Simulation, StepObserver};
+use talus::step::{StepError, StepReport};
+
+#[derive(Parser)]
+#[command(
+    name = "talus",
+    version,
+    about = "Implicit material point method for granular flow and large-deformation solids",
+    long_about = "talus — implicit material point method (MPM) for granular flow and large-deformation solids.\n\n\
+Material points carry mass, volume, velocity, deformation and stress; every step maps them to a \
+background mesh, solves the linearised momentum balance with Newton-Raphson and a Newmark/Bossak \
+scheme, and maps back. Two formulations: irreducible (displacement) and mixed displacement-pressure \
+with polynomial pressure projection. Laws: Neo-Hookean, Drucker-Prager at finite strain.\n\n\
+Cases are TOML files; every key is documented in docs/case-reference.md.\n\n\
+Examples:\n  talus run cases/column_collapse_quick.toml\n  talus run cases/column_collapse.toml --set solver.formulation=mixed --out out/mixed\n  talus check cases/elastic_bar.toml --set grid.cell_size=0.05\n  talus bench"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case and write ParaView output, a time series and a summary.
+    Run {
+        /// The case file (TOML).
+        case: PathBuf,
+        /// Output folder [default: out/<case name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a case key, e.g. --set solver.dt=1e-4 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Continue from the checkpoint in the output folder.
+        #[arg(long)]
+        resume: bool,
+        /// Stop at this simulated time (s); the run can be continued with --resume.
+        #[arg(long, value_name = "SECONDS")]
+        until: Option<f64>,
+        /// Worker threads [default: the case's solver.threads, or all cores].
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print every Newton iteration.
+        #[arg(short, long)]
+        verbose: bool,
+        /// No progress bar.
+        #[arg(short, long)]
+        quiet: bool,
+    },
+    /// Read and validate a case; print what it would run.
+    Check {
+        case: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Draw a run's figures (configurations, curves) as PNG into its output folder.
+    Plot {
+        /// The run's output folder.
+        dir: PathBuf,
+        /// Snapshot times to draw, in T (or seconds when the case has no [scales]); the last
+        /// snapshot is always added.
+        #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
+        at: Vec<f64>,
+    },
+    /// Time the phases of a Newton iteration on ~20k and ~80k unknowns.
+    Bench {
+        /// Cells per side of the square benchmark grids.
+        #[arg(long, value_delimiter = ',', default_values_t = [100usize, 200])]
+        sizes: Vec<usize>,
+        /// Steps timed per size (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        steps: usize,
+        /// Also time the Krylov solver.
+        #[arg(long)]
+        iterative: bool,
+    },
+}
+
+struct Bar {
+    bar: ProgressBar,
+    end: f64,
+    started: Instant,
+    steps0: u64,
+    quiet: bool,
+}
+
+impl Bar {
+    fn new(quiet: bool, end: f64) -> Self {
+        let bar = ProgressBar::new(1_000_000);
+        if quiet {
+            bar.set_draw_target(ProgressDrawTarget::hidden());
+        }
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:28.cyan/blue} {msg} | ETA {eta}",
+            )
+            .unwrap()
+            .progress_chars("=> "),
+        );
+        Self {
+            bar,
+            end,
+            started: Instant::now(),
+            steps0: 0,
+            quiet,
+        }
+    }
+}
+
+impl StepObserver for Bar {
+    fn step_done(&mut self, sim: &Simulation, r: &StepReport) {
+        let frac = (sim.time / self.end).clamp(0.0, 1.0);
+        self.bar.set_position((frac * 1e6) as u64);
+        let rate =
+            (sim.steps - self.steps0) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+        let t_dimless = sim
+            .dimensionless_time()
+            .map(|t| format!(" T = {t:.3}"))
+            .unwrap_or_default();
+        self.bar.set_message(format!(
+            "t = {:.4e}/{:.3e} s{t_dimless} | step {} | {} it | {:.1} steps/s",
+            sim.time, self.end, sim.steps, r.newton.iterations, rate
+        ));
+    }
+    fn step_cut(&mut self, sim: &Simulation, dt: f64, e: &StepError) {
+        self.bar.println(format!(
+            "warning: step {} at t = {:.6e} s: {e}; retrying with dt = {dt:.3e} s",
+            sim.steps + 1,
+            sim.time
+        ));
+    }
+}
+
+impl Progress for Bar {
+    fn start(&mut self, sim: &Simulation) {
+        self.steps0 = sim.steps;
+        self.started = Instant::now();
+    }
+    fn message(&mut self, msg: &str) {
+        if self.quiet {
+            eprintln!("{msg}");
+        } else {
+            self.bar.println(msg);
+        }
+    }
+}
+
+fn thousands(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+fn print_summary(s: &Summary, out: &Path) {
+    let p = &s.phase_seconds;
+    let t_dimless = s
+        .dimensionless_time
+        .map(|t| format!(" (T = {t:.3})"))
+        .unwrap_or_default();
+    println!(
+        "talus: {} — {}",
+        if s.title.is_empty() {
+            &s.case
+        } else {
+            &s.title
+        },
+        if s.finished { "finished" } else { "stopped" }
+    );
+    println!("  case       {} ({} formulation)", s.case, s.formulation);
+    println!(
+        "  simulated  {:.6} s{t_dimless} in {} steps, {} step cuts",
+        s.simulated_time, s.steps, s.step_cuts
+    );
+    println!(
+        "  Newton     {} iterations ({:.2} per step)",
+        s.newton_iterations, s.mean_iterations_per_step
+    );
+    println!(
+        "  size       {} material points, up to {} unknowns, mass {:.6e} kg/m",
+        thousands(s.particles),
+        thousands(s.max_unknowns),
+        s.mass
+    );
+    println!(
+        "  wall       {:.2} s on {} threads (locate {:.2}, p2g {:.2}, equations {:.2}, assemble {:.2}, solve {:.2}, g2p {:.2})",
+        s.wall_seconds, s.threads, p.locate, p.p2g, p.equations, p.assemble, p.solve, p.g2p
+    );
+    println!(
+        "  energy     kinetic {:.4e}, elastic {:.4e}, potential change {:.4e} J/m",
+        s.energy.kinetic, s.energy.strain, s.energy.potential
+    );
+    println!(
+        "  output     {}/ (particles.pvd, grid.pvd, time_series.csv, summary.json)",
+        out.display()
+    );
+}
+
+fn set_threads(n: usize) -> anyhow::Result<()> {
+    if n > 0 {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .context("setting up the thread pool")?;
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = real_main() {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn real_main() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            case,
+            out,
+            set,
+            resume,
+            until,
+            threads,
+            verbose,
+            quiet,
+        } => {
+            let case = Case::load(&case, &set)?;
+            set_threads(threads.unwrap_or(case.spec.solver.threads))?;
+            let stem = case
+                .path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("case")
+                .to_string();
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
+            let opts = RunOptions {
+                out_dir: out.clone(),
+                resume,
+                verbose,
+                until,
+            };
+            let mut bar = Bar::new(quiet || verbose, case.spec.solver.end_time);
+            let result = run(&case, &opts, &mut bar);
+            bar.bar.finish_and_clear();
+            let s = result?;
+            print_summary(&s, &out);
+        }
+        Command::Check { case, set } => {
+            let case = Case::load(&case, &set)?;
+            let b = build(&case)?;
+            let m = &b.model.mesh;
+            println!("{}: ok", case.file());
+            println!(
+                "  grid       {} nodes, {} {:?} elements",
+                m.n_nodes(),
+                m.n_elements(),
+                m.kind
+            );
+            println!(
+                "  points     {} in {} bodies, mass {:.6e} kg/m",
+                b.particles.len(),
+                b.body_names.len(),
+                b.particles.total_mass()
+            );
+            println!(
+                "  materials  {}",
+                b.model
+                    .materials
+                    .iter()
+                    .map(|m| format!("{} ({})", m.name, m.law.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            println!(
+                "  solver     {:?}, {:?}, dt = {:e} s to {:e} s ({} steps)",
+                b.settings.formulation,
+                b.settings.scheme,
+                b.control.dt,
+                b.control.end_time,
+                (b.control.end_time / b.control.dt).ceil()
+            );
+            println!("  output     every {:e} s", b.control.output_every);
+        }
+        Command::Plot { dir, at } => {
+            for f in talus::plot::report::plot_run(&dir, &at).map_err(anyhow::Error::msg)? {
+                println!("wrote {}", f.display());
+            }
+        }
+        Command::Bench {
+            sizes,
+            steps,
+            iterative,
+        } => {
+            talus::bench::run(&sizes, steps, iterative)?;
+        }
+    }
+    Ok(())
+}

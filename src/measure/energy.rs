@@ -1,0 +1,33 @@
+//! Energies of the material points (per unit thickness, J/m):
+//! kinetic Σ ½ m |v|², stored elastic Σ V₀ ψ(bᵉ), gravitational −Σ m g·x.
+
+use crate::material::ConstitutiveLaw;
+use crate::model::Model;
+use crate::particles::Particles;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energies {
+    pub kinetic: f64,
+    pub strain: f64,
+    pub gravitational: f64,
+}
+
+impl Energies {
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.strain + self.gravitational
+    }
+}
+
+pub fn energies(model: &Model, p: &Particles) -> Energies {
+    let mut e = Energies::default();
+    let g = model.gravity;
+    for i in 0..p.len() {
+        e.kinetic += 0.5 * p.mass[i] * (p.v[i][0].powi(2) + p.v[i][1].powi(2));
+        e.strain += p.volume0[i]
+            * model.materials[p.material[i] as usize]
+                .law
+                .stored_energy(&p.history[i].be);
+        e.gravitational -= p.mass[i] * (g[0] * p.x[i][0] + g[1] * p.x[i][1]);
+    }
+    e
+}

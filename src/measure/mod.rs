@@ -1,0 +1,3 @@
+//! Observables computed from the state: energies (and, for granular columns, runout and heights).
+
+pub mod energy;

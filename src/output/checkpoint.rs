@@ -1,0 +1,148 @@
+//! Checkpoints for resuming a run: the full particle state, the clock and the output index, in
+//! a small little-endian binary format, written atomically.
+//!
+//! Layout: magic `TALUSCK1`, case fingerprint (u64), time (f64), steps (u64), current Δt (f64),
+//! Newton iterations (u64), step cuts (u64), particle count (u64), then per-field arrays, then the
+//! output index as JSON (length-prefixed).
+
+use super::atomic::write_atomic;
+use crate::material::History;
+use crate::particles::Particles;
+use crate::tensor::Mat3;
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"TALUSCK1";
+
+/// What a checkpoint restores besides the particles.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clock {
+    pub fingerprint: u64,
+    pub time: f64,
+    pub steps: u64,
+    pub dt: f64,
+    pub newton_iterations: u64,
+    pub step_cuts: u64,
+    /// Serialized output index (snapshots and time-series rows).
+    pub output_state: String,
+}
+
+struct W(Vec<u8>);
+
+impl W {
+    fn f(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn m(&mut self, m: &Mat3) {
+        m.iter().for_each(|&v| self.f(v));
+    }
+}
+
+struct R<'a>(&'a [u8], usize);
+
+impl R<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], String> {
+        let s = self
+            .0
+            .get(self.1..self.1 + n)
+            .ok_or("checkpoint is truncated")?;
+        self.1 += n;
+        Ok(s)
+    }
+    fn f(&mut self) -> Result<f64, String> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn u(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn m(&mut self) -> Result<Mat3, String> {
+        let mut a = [0.0; 9];
+        for v in &mut a {
+            *v = self.f()?;
+        }
+        Ok(Mat3::from_column_slice(&a))
+    }
+}
+
+pub fn write(path: &Path, clock: &Clock, p: &Particles) -> std::io::Result<()> {
+    let mut w = W(Vec::with_capacity(p.len() * 400 + 1024));
+    w.0.extend_from_slice(MAGIC);
+    w.u(clock.fingerprint);
+    w.f(clock.time);
+    w.u(clock.steps);
+    w.f(clock.dt);
+    w.u(clock.newton_iterations);
+    w.u(clock.step_cuts);
+    w.u(p.len() as u64);
+    for i in 0..p.len() {
+        for v in [p.x[i], p.u[i], p.v[i], p.a[i]] {
+            w.f(v[0]);
+            w.f(v[1]);
+        }
+        w.f(p.mass[i]);
+        w.f(p.volume0[i]);
+        w.m(&p.f[i]);
+        w.m(&p.history[i].be);
+        w.f(p.history[i].eps_p);
+        w.m(&p.stress[i]);
+        w.f(p.mean_stress[i]);
+        w.u(p.regime[i] as u64 | (p.material[i] as u64) << 8 | (p.body[i] as u64) << 24);
+    }
+    w.u(clock.output_state.len() as u64);
+    w.0.extend_from_slice(clock.output_state.as_bytes());
+    write_atomic(path, &w.0)
+}
+
+pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut r = R(&bytes, 0);
+    if r.take(8)? != MAGIC {
+        return Err(format!("{}: not a talus checkpoint", path.display()));
+    }
+    let fingerprint = r.u()?;
+    let time = r.f()?;
+    let steps = r.u()?;
+    let dt = r.f()?;
+    let newton_iterations = r.u()?;
+    let step_cuts = r.u()?;
+    let n = r.u()? as usize;
+    let mut p = Particles::default();
+    for _ in 0..n {
+        let mut v2 = [[0.0; 2]; 4];
+        for v in &mut v2 {
+            *v = [r.f()?, r.f()?];
+        }
+        p.x.push(v2[0]);
+        p.u.push(v2[1]);
+        p.v.push(v2[2]);
+        p.a.push(v2[3]);
+        p.mass.push(r.f()?);
+        p.volume0.push(r.f()?);
+        p.f.push(r.m()?);
+        let be = r.m()?;
+        p.history.push(History { be, eps_p: r.f()? });
+        p.stress.push(r.m()?);
+        p.mean_stress.push(r.f()?);
+        let tag = r.u()?;
+        p.regime.push((tag & 0xff) as u8);
+        p.material.push(((tag >> 8) & 0xffff) as u16);
+        p.body.push(((tag >> 24) & 0xffff) as u16);
+    }
+    let len = r.u()? as usize;
+    let output_state = String::from_utf8(r.take(len)?.to_vec())
+        .map_err(|_| "checkpoint output index is not UTF-8")?;
+    Ok((
+        Clock {
+            fingerprint,
+            time,
+            steps,
+            dt,
+            newton_iterations,
+            step_cuts,
+            output_state,
+        },
+        p,
+    ))
+}

@@ -1,0 +1,98 @@
+//! Reading a run's output back (for `talus plot` and `talus compare`): particle snapshots from
+//! VTU, the PVD index, the time series.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use vtkio::model::{Attribute, DataSet, Piece};
+
+/// One particle snapshot: positions and scalar fields by name (vectors and tensors as their
+/// first component are not kept).
+#[derive(Clone, Debug, Default)]
+pub struct Snapshot {
+    pub time: f64,
+    pub x: Vec<[f64; 2]>,
+    pub fields: BTreeMap<String, Vec<f64>>,
+}
+
+pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
+    let v = vtkio::Vtk::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let DataSet::UnstructuredGrid { pieces, .. } = v.data else {
+        return Err(format!("{}: not an unstructured grid", path.display()));
+    };
+    let Some(Piece::Inline(p)) = pieces.into_iter().next() else {
+        return Err(format!("{}: no inline piece", path.display()));
+    };
+    let pts: Vec<f64> = p
+        .points
+        .cast_into()
+        .ok_or_else(|| format!("{}: unreadable points", path.display()))?;
+    let x = pts.chunks(3).map(|c| [c[0], c[1]]).collect();
+    let mut fields = BTreeMap::new();
+    for a in p.data.point {
+        if let Attribute::DataArray(d) = a {
+            if let Some(v) = d.data.cast_into::<f64>() {
+                let n = pts.len() / 3;
+                if v.len() == n {
+                    fields.insert(d.name, v);
+                }
+            }
+        }
+    }
+    Ok(Snapshot { time, x, fields })
+}
+
+/// Entries (time, file) of a PVD collection.
+pub fn read_pvd(path: &Path) -> Result<Vec<(f64, String)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let attr = |line: &str, name: &str| -> Option<String> {
+        let i = line.find(&format!("{name}=\""))? + name.len() + 2;
+        Some(line[i..i + line[i..].find('"')?].to_string())
+    };
+    let mut out = Vec::new();
+    for line in text.lines().filter(|l| l.contains("<DataSet")) {
+        let t = attr(line, "timestep")
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
+        let f =
+            attr(line, "file").ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
+        out.push((t, f));
+    }
+    Ok(out)
+}
+
+/// A CSV time series as columns by name.
+#[derive(Clone, Debug, Default)]
+pub struct Series {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+pub fn read_series(path: &Path) -> Result<Series, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let columns: Vec<String> = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty", path.display()))?
+        .split(',')
+        .map(|s| s.to_string())
+        .collect();
+    let rows = lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            l.split(',')
+                .map(|v| {
+                    v.parse::<f64>()
+                        .map_err(|_| format!("{}: bad number {v:?}", path.display()))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Series { columns, rows })
+}

@@ -1,0 +1,296 @@
+//! Running a case: build it, step it to its end time with snapshots every `output.every`, write
+//! everything (VTU/PVD, time series, summary, checkpoint), and report progress. A run that fails
+//! keeps every file written so far and says why in `summary.json`; a run can resume from its last
+//! checkpoint.
+
+use crate::case::{Case, build};
+use crate::measure::energy::{Energies, energies};
+use crate::output::vtu::{GridFields, write_grid, write_particles};
+use crate::output::{OutputIndex, OutputWriter, checkpoint};
+use crate::simulation::{Simulation, StepObserver};
+use crate::step::Formulation;
+use anyhow::{Context, bail};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    /// Continue from `out_dir/checkpoint.bin`.
+    pub resume: bool,
+    pub verbose: bool,
+    /// Stop (resumably) at the first snapshot at or after this simulated time.
+    pub until: Option<f64>,
+}
+
+/// Progress reporting (the CLI's progress bar; tests use `()`).
+pub trait Progress: StepObserver {
+    fn start(&mut self, _sim: &Simulation) {}
+    fn snapshot(&mut self, _sim: &Simulation) {}
+    fn message(&mut self, _msg: &str) {}
+}
+
+impl Progress for () {}
+
+/// `summary.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    pub title: String,
+    pub case: String,
+    pub formulation: String,
+    pub finished: bool,
+    pub error: Option<String>,
+    pub steps: u64,
+    pub simulated_time: f64,
+    pub end_time: f64,
+    pub dimensionless_time: Option<f64>,
+    pub wall_seconds: f64,
+    pub particles: usize,
+    pub max_unknowns: usize,
+    pub newton_iterations: u64,
+    pub mean_iterations_per_step: f64,
+    pub step_cuts: u64,
+    pub threads: usize,
+    pub phase_seconds: crate::step::PhaseTimes,
+    pub mass: f64,
+    pub energy: EnergySummary,
+}
+
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct EnergySummary {
+    pub kinetic: f64,
+    pub strain: f64,
+    /// Gravitational potential energy relative to the start.
+    pub potential: f64,
+}
+
+struct Row {
+    columns: Vec<&'static str>,
+    values: Vec<f64>,
+}
+
+fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
+    let e = energies(&sim.model, &sim.particles);
+    let (steps, iters) = (sim.steps - since.0, sim.stats.newton_iterations - since.1);
+    let mut columns = vec!["step", "time"];
+    let mut values = vec![sim.steps as f64, sim.time];
+    if let Some(t) = sim.dimensionless_time() {
+        columns.push("T");
+        values.push(t);
+    }
+    columns.extend([
+        "dt",
+        "kinetic_energy",
+        "strain_energy",
+        "potential_energy",
+        "total_energy",
+        "steps",
+        "newton_iterations",
+        "mean_iterations",
+        "residual",
+        "wall_time",
+    ]);
+    let dpe = e.gravitational - e0.gravitational;
+    values.extend([
+        sim.dt,
+        e.kinetic,
+        e.strain,
+        dpe,
+        e.kinetic + e.strain + dpe,
+        steps as f64,
+        iters as f64,
+        if steps > 0 {
+            iters as f64 / steps as f64
+        } else {
+            0.0
+        },
+        sim.stats.last_residual,
+        wall,
+    ]);
+    Row { columns, values }
+}
+
+fn summary(
+    case: &Case,
+    sim: &Simulation,
+    e0: &Energies,
+    wall: f64,
+    finished: bool,
+    error: Option<String>,
+) -> Summary {
+    let e = energies(&sim.model, &sim.particles);
+    Summary {
+        title: case.spec.title.clone(),
+        case: case.file(),
+        formulation: match sim.stepper.settings.formulation {
+            Formulation::Irreducible => "irreducible".into(),
+            Formulation::Mixed => "mixed".into(),
+        },
+        finished,
+        error,
+        steps: sim.steps,
+        simulated_time: sim.time,
+        end_time: sim.control.end_time,
+        dimensionless_time: sim.dimensionless_time(),
+        wall_seconds: wall,
+        particles: sim.particles.len(),
+        max_unknowns: sim.stats.max_unknowns,
+        newton_iterations: sim.stats.newton_iterations,
+        mean_iterations_per_step: if sim.steps > 0 {
+            sim.stats.newton_iterations as f64 / sim.steps as f64
+        } else {
+            0.0
+        },
+        step_cuts: sim.stats.step_cuts,
+        threads: rayon::current_num_threads(),
+        phase_seconds: sim.stats.times,
+        mass: sim.particles.total_mass(),
+        energy: EnergySummary {
+            kinetic: e.kinetic,
+            strain: e.strain,
+            potential: e.gravitational - e0.gravitational,
+        },
+    }
+}
+
+fn snapshot(out: &mut OutputWriter, sim: &Simulation, vtu: bool) -> anyhow::Result<()> {
+    if !vtu {
+        return Ok(());
+    }
+    let k = out.index.particles.len();
+    let pname = format!("particles_{k:05}.vtu");
+    write_particles(&out.path(&pname), &sim.particles)
+        .with_context(|| format!("writing {pname}"))?;
+    out.add_particles(sim.time, pname)?;
+    let gname = format!("grid_{k:05}.vtu");
+    let nodal = sim.stepper.nodal();
+    let fields = (!nodal.mass.is_empty()).then(|| GridFields {
+        mass: &nodal.mass,
+        velocity: &nodal.v,
+        active: &nodal.active,
+        pressure: (sim.stepper.settings.formulation == Formulation::Mixed)
+            .then(|| sim.stepper.nodal_pressure()),
+    });
+    write_grid(&out.path(&gname), &sim.model, fields)
+        .with_context(|| format!("writing {gname}"))?;
+    out.add_grid(sim.time, gname)?;
+    Ok(())
+}
+
+/// Run a case to its end time.
+pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyhow::Result<Summary> {
+    let built = build(case)?;
+    let mut sim = Simulation::new(built);
+    sim.stepper.settings.verbose = opts.verbose;
+    let mut out = OutputWriter::create(&opts.out_dir)
+        .with_context(|| format!("creating {}", opts.out_dir.display()))?;
+    let e0 = energies(&sim.model, &sim.particles);
+    let ck_path = out.path("checkpoint.bin");
+
+    if opts.resume {
+        let (clock, particles) = checkpoint::read(&ck_path).map_err(anyhow::Error::msg)?;
+        if clock.fingerprint != case.fingerprint() {
+            bail!(
+                "{}: the case (with its --set overrides) differs from the one that wrote {}; resume needs the same case",
+                case.file(),
+                ck_path.display()
+            );
+        }
+        if particles.len() != sim.particles.len() {
+            bail!(
+                "{}: checkpoint holds {} points, the case {}",
+                ck_path.display(),
+                particles.len(),
+                sim.particles.len()
+            );
+        }
+        sim.particles = particles;
+        sim.time = clock.time;
+        sim.steps = clock.steps;
+        sim.dt = clock.dt;
+        sim.stats.newton_iterations = clock.newton_iterations;
+        sim.stats.step_cuts = clock.step_cuts;
+        out.index = serde_json::from_str::<OutputIndex>(&clock.output_state)
+            .context("reading the checkpoint's output index")?;
+        out.truncate_after(sim.time);
+        progress.message(&format!(
+            "resuming at t = {:.6e} s (step {})",
+            sim.time, sim.steps
+        ));
+    } else {
+        std::fs::write(out.path("case.toml"), &case.resolved).context("writing case.toml")?;
+    }
+
+    let wall0 = Instant::now();
+    let every = sim.control.output_every;
+    let end = sim.control.end_time;
+    progress.start(&sim);
+    let mut since = (sim.steps, sim.stats.newton_iterations);
+    if !opts.resume {
+        snapshot(&mut out, &sim, sim.control.vtu)?;
+        let r = row(&sim, &e0, since, 0.0);
+        out.add_row(&r.columns, r.values)?;
+    }
+    let mut k = (sim.time / every + 1e-9).floor() as u64;
+    let stop = opts.until.unwrap_or(end).min(end);
+    loop {
+        if sim.time >= stop * (1.0 - 1e-12) {
+            break;
+        }
+        k += 1;
+        let target = (k as f64 * every).min(end);
+        let result = sim.advance_to(target, progress);
+        let wall = wall0.elapsed().as_secs_f64();
+        if let Err(e) = result {
+            let msg = e.to_string();
+            progress.message(&format!("stopping: {msg}"));
+            out.write_json(
+                "summary.json",
+                &summary(case, &sim, &e0, wall, false, Some(msg.clone())),
+            )?;
+            bail!(
+                "{}: {msg} (outputs up to t = {:.6e} s are in {})",
+                case.file(),
+                sim.time,
+                opts.out_dir.display()
+            );
+        }
+        snapshot(&mut out, &sim, sim.control.vtu)?;
+        let r = row(&sim, &e0, since, wall);
+        since = (sim.steps, sim.stats.newton_iterations);
+        out.add_row(&r.columns, r.values)?;
+        if sim.control.checkpoint {
+            let clock = checkpoint::Clock {
+                fingerprint: case.fingerprint(),
+                time: sim.time,
+                steps: sim.steps,
+                dt: sim.dt,
+                newton_iterations: sim.stats.newton_iterations,
+                step_cuts: sim.stats.step_cuts,
+                output_state: serde_json::to_string(&out.index)?,
+            };
+            checkpoint::write(&ck_path, &clock, &sim.particles)
+                .context("writing checkpoint.bin")?;
+        }
+        out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, None))?;
+        progress.snapshot(&sim);
+    }
+    let finished = sim.time >= end * (1.0 - 1e-12);
+    let note = (!finished).then(|| {
+        format!(
+            "stopped at t = {:.6e} s as asked (--until); continue with --resume",
+            sim.time
+        )
+    });
+    let s = summary(
+        case,
+        &sim,
+        &e0,
+        wall0.elapsed().as_secs_f64(),
+        finished,
+        note,
+    );
+    out.write_json("summary.json", &s)?;
+    Ok(s)
+}

@@ -1,0 +1,126 @@
+//! A simulation in time: the model, the particles, the stepper and the clock, with step-size
+//! control. A step that fails to converge (or inverts an element, or whose linear solve fails) is
+//! discarded and retried at half the time step, up to `max_step_cuts` times; after four
+//! successful steps the step grows back (×2) towards the requested Δt. A step that still fails
+//! stops the run with the step, time, Δt and reason, leaving the last converged state intact.
+
+use crate::case::{Built, RunControl, Scales};
+use crate::model::Model;
+use crate::particles::Particles;
+use crate::step::{PhaseTimes, StepError, StepReport, Stepper};
+
+/// Cumulative statistics of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunStats {
+    pub newton_iterations: u64,
+    pub step_cuts: u64,
+    pub max_unknowns: usize,
+    pub times: PhaseTimes,
+    /// ‖r‖/F of the last converged step.
+    pub last_residual: f64,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("step {step} at t = {time:.6e} s (dt = {dt:.3e} s) failed: {error}")]
+    StepFailed {
+        step: u64,
+        time: f64,
+        dt: f64,
+        error: StepError,
+    },
+}
+
+pub struct Simulation {
+    pub model: Model,
+    pub particles: Particles,
+    pub stepper: Stepper,
+    pub control: RunControl,
+    pub scales: Option<Scales>,
+    pub body_names: Vec<String>,
+    pub time: f64,
+    pub steps: u64,
+    /// Current time step (the requested one unless cut).
+    pub dt: f64,
+    pub stats: RunStats,
+    good_steps: usize,
+}
+
+/// What the caller hears about while advancing.
+pub trait StepObserver {
+    fn step_done(&mut self, _sim: &Simulation, _report: &StepReport) {}
+    fn step_cut(&mut self, _sim: &Simulation, _dt: f64, _error: &StepError) {}
+}
+
+impl StepObserver for () {}
+
+impl Simulation {
+    pub fn new(b: Built) -> Self {
+        let dt = b.control.dt;
+        Self {
+            model: b.model,
+            particles: b.particles,
+            stepper: Stepper::new(b.settings),
+            control: b.control,
+            scales: b.scales,
+            body_names: b.body_names,
+            time: 0.0,
+            steps: 0,
+            dt,
+            stats: RunStats::default(),
+            good_steps: 0,
+        }
+    }
+
+    /// Dimensionless time T, if scales are defined.
+    pub fn dimensionless_time(&self) -> Option<f64> {
+        self.scales.map(|s| s.dimensionless_time(self.time))
+    }
+
+    /// Advance exactly to `target` (steps are shortened to land on it).
+    pub fn advance_to(&mut self, target: f64, obs: &mut dyn StepObserver) -> Result<(), RunError> {
+        let mut cuts = 0;
+        while target - self.time > 1e-9 * self.dt {
+            let dt = self.dt.min(target - self.time);
+            match self.stepper.step(&self.model, &mut self.particles, dt) {
+                Ok(report) => {
+                    self.time = if (target - self.time - dt).abs() <= 1e-9 * dt {
+                        target
+                    } else {
+                        self.time + dt
+                    };
+                    self.steps += 1;
+                    self.stats.newton_iterations += report.newton.iterations as u64;
+                    self.stats.max_unknowns = self.stats.max_unknowns.max(report.unknowns);
+                    self.stats.times += report.times;
+                    self.stats.last_residual = *report.newton.residuals.last().unwrap_or(&0.0);
+                    cuts = 0;
+                    self.good_steps += 1;
+                    if self.dt < self.control.dt && self.good_steps >= 4 {
+                        self.dt = (2.0 * self.dt).min(self.control.dt);
+                        self.good_steps = 0;
+                    }
+                    obs.step_done(self, &report);
+                }
+                Err(error) => {
+                    if error.is_recoverable() && cuts < self.control.max_step_cuts {
+                        cuts += 1;
+                        self.stats.step_cuts += 1;
+                        self.good_steps = 0;
+                        self.dt = dt * 0.5;
+                        obs.step_cut(self, self.dt, &error);
+                    } else {
+                        return Err(RunError::StepFailed {
+                            step: self.steps + 1,
+                            time: self.time,
+                            dt,
+                            error,
+                        });
+                    }
+                }
+            }
+        }
+        self.time = self.time.max(target);
+        Ok(())
+    }
+}

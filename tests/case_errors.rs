@@ -1,0 +1,127 @@
+//! Bad input gets a clear error naming the file, the key and the value — never a panic.
+
+use std::path::Path;
+use talus::case::{Case, build};
+
+const BASE: &str = r#"
+[grid]
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+cell_size = 0.05
+
+[boundary]
+bottom = "fixed"
+
+[materials.sand]
+model = "drucker_prager"
+density = 2200.0
+youngs_modulus = 200e3
+poisson_ratio = 0.29
+friction_coefficient = 0.633
+
+[[bodies]]
+shape = "rectangle"
+material = "sand"
+min = [0.2, 0.0]
+max = [0.4, 0.3]
+
+[solver]
+dt = 1e-4
+end_time = 0.01
+"#;
+
+fn error(overrides: &[&str]) -> String {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    match Case::from_str(BASE, Path::new("case.toml"), &o).and_then(|c| build(&c).map(|_| ())) {
+        Ok(()) => panic!("accepted {overrides:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn expect(overrides: &[&str], parts: &[&str]) {
+    let e = error(overrides);
+    for p in parts {
+        assert!(e.contains(p), "error for {overrides:?} lacks {p:?}: {e}");
+    }
+    assert!(
+        e.starts_with("case.toml") || e.starts_with("--set"),
+        "no file named: {e}"
+    );
+}
+
+#[test]
+fn the_base_case_is_valid() {
+    let c = Case::from_str(BASE, Path::new("case.toml"), &[]).unwrap();
+    let b = build(&c).unwrap();
+    assert_eq!(b.particles.len(), 4 * 6 * 2 * 6);
+}
+
+#[test]
+fn bad_values_name_key_and_value() {
+    expect(
+        &["materials.sand.density=-1.0"],
+        &["materials.sand.density", "-1.0", "positive"],
+    );
+    expect(
+        &["materials.sand.poisson_ratio=0.5"],
+        &["materials.sand.poisson_ratio", "0.5"],
+    );
+    expect(
+        &["materials.sand.friction_angle=30.0"],
+        &["friction_angle", "not both"],
+    );
+    expect(
+        &["materials.sand.dilatancy_angle=45.0"],
+        &["dilatancy_angle", "45.0"],
+    );
+    expect(&["solver.dt=0.0"], &["solver.dt", "0.0", "positive"]);
+    expect(
+        &["solver.dt=1.0"],
+        &["solver.dt", "exceeds solver.end_time"],
+    );
+    expect(
+        &["solver.time_scheme=bossak", "solver.bossak_alpha=-0.5"],
+        &["solver.bossak_alpha", "-0.5"],
+    );
+    expect(
+        &["grid.cell_size=0.03"],
+        &["grid.cell_size", "0.03", "does not divide"],
+    );
+    expect(
+        &["bodies.0.max=[1.2, 0.3]"],
+        &["bodies[0]", "leaves the grid"],
+    );
+    expect(
+        &["bodies.0.material=\"snd\""],
+        &["bodies[0].material", "snd", "sand"],
+    );
+    expect(
+        &["bodies.0.points_per_cell=5"],
+        &["bodies[0].points_per_cell", "5"],
+    );
+    expect(&["output.every=-1.0"], &["output.every", "-1.0"]);
+}
+
+#[test]
+fn unknown_keys_and_types_name_the_path() {
+    expect(&["solver.dtt=1e-4"], &["solver", "unknown field `dtt`"]);
+    expect(
+        &["materials.sand.frction_angle=30.0"],
+        &["materials.sand", "frction_angle"],
+    );
+    expect(
+        &["solver.formulation=\"mixd\""],
+        &["solver.formulation", "mixd"],
+    );
+    expect(&["solver.dt=\"fast\""], &["solver.dt"]);
+    expect(&["grid.min=[0.0]"], &["grid.min"]);
+    expect(&["nosuch.key=1"], &["unknown field `nosuch`"]);
+}
+
+#[test]
+fn syntax_errors_point_at_the_line() {
+    let e = Case::from_str("[grid\nmin = 1", Path::new("broken.toml"), &[])
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("broken.toml") && e.contains("line 1"), "{e}");
+}
