@@ -17,11 +17,7 @@ use crate::step::{StepSettings, Stepper, TimeScheme};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        v[v.len() / 2]
-    }
+    if v.is_empty() { f64::NAN } else { v[v.len() / 2] }
 }
 
 pub struct BenchRow {
@@ -41,21 +37,10 @@ pub struct BenchRow {
 
 pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize) -> BenchRow {
     let h = 1.0 / n as f64;
-    let mesh = StructuredGrid {
-        origin: [0.0, 0.0],
-        cell: [h, h],
-        nx: n,
-        ny: n,
-        kind: ElementKind::Tri3,
-        diagonal: Diagonal::Right,
-    }
-    .build();
+    let mesh =
+        StructuredGrid { origin: [0.0, 0.0], cell: [h, h], nx: n, ny: n, kind: ElementKind::Tri3, diagonal: Diagonal::Right }.build();
     let material = match law {
-        "neo_hookean" => Material {
-            name: "elastic".into(),
-            density: 2000.0,
-            law: Law::NeoHookean(NeoHookean::from_youngs(5e6, 0.3)),
-        },
+        "neo_hookean" => Material { name: "elastic".into(), density: 2000.0, law: Law::NeoHookean(NeoHookean::from_youngs(5e6, 0.3)) },
         _ => Material {
             name: "sand".into(),
             density: 2200.0,
@@ -65,27 +50,12 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
     let mut model = Model::new(mesh, vec![material], [0.0, -9.81]);
     model.constrain("bottom", SideCondition::Fixed).unwrap();
     let mut p = Particles::default();
-    let seeds = seed_points(
-        &BodyShape::Rectangle {
-            min: [0.0, 0.0],
-            max: [1.0, 1.0],
-        },
-        h,
-        3,
-        ElementKind::Tri3,
-        Diagonal::Right,
-    )
-    .unwrap();
+    let seeds = seed_points(&BodyShape::Rectangle { min: [0.0, 0.0], max: [1.0, 1.0] }, h, 3, ElementKind::Tri3, Diagonal::Right).unwrap();
     p.add_body(&seeds, model.materials[0].density, [0.0, 0.0], 0, 0);
-    let mut st = Stepper::new(StepSettings {
-        scheme: TimeScheme::Newmark,
-        linear_solver: solver,
-        ..Default::default()
-    });
+    let mut st = Stepper::new(StepSettings { scheme: TimeScheme::Newmark, linear_solver: solver, ..Default::default() });
     let dt = 2e-3;
     let first = st.step(&model, &mut p, dt).expect("benchmark step");
-    let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) =
-        (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut unknowns = first.unknowns;
     for _ in 0..steps {
         let r = st.step(&model, &mut p, dt).expect("benchmark step");
@@ -101,11 +71,7 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
     BenchRow {
         n,
         law,
-        solver: if solver == LinearSolverKind::Direct {
-            "direct"
-        } else {
-            "iterative"
-        },
+        solver: if solver == LinearSolverKind::Direct { "direct" } else { "iterative" },
         unknowns,
         points: p.len(),
         iterations: median(its),
@@ -119,23 +85,10 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
 }
 
 pub fn run(sizes: &[usize], steps: usize, iterative: bool) -> anyhow::Result<()> {
-    println!(
-        "talus bench — {} threads, Newmark Δt = 2e-3 s, T3 grids with 3 points per triangle",
-        rayon::current_num_threads()
-    );
+    println!("talus bench — {} threads, Newmark Δt = 2e-3 s, T3 grids with 3 points per triangle", rayon::current_num_threads());
     println!(
         "{:>5} {:>12} {:>9} {:>9} {:>8} {:>8} {:>9} {:>10} {:>10} {:>9} {:>11}",
-        "cells",
-        "law",
-        "solver",
-        "unknowns",
-        "points",
-        "it/step",
-        "p2g ms",
-        "asm ms/it",
-        "solve ms/it",
-        "g2p ms",
-        "points/s"
+        "cells", "law", "solver", "unknowns", "points", "it/step", "p2g ms", "asm ms/it", "solve ms/it", "g2p ms", "points/s"
     );
     let mut solvers = vec![LinearSolverKind::Direct];
     if iterative {
@@ -162,8 +115,6 @@ pub fn run(sizes: &[usize], steps: usize, iterative: bool) -> anyhow::Result<()>
             }
         }
     }
-    println!(
-        "(first step, with pattern and symbolic analysis, not included; medians of {steps} steps)"
-    );
+    println!("(first step, with pattern and symbolic analysis, not included; medians of {steps} steps)");
     Ok(())
 }

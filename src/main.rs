@@ -100,19 +100,11 @@ impl Bar {
             bar.set_draw_target(ProgressDrawTarget::hidden());
         }
         bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {bar:28.cyan/blue} {msg} | ETA {eta}",
-            )
-            .unwrap()
-            .progress_chars("=> "),
+            ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:28.cyan/blue} {msg} | ETA {eta}")
+                .unwrap()
+                .progress_chars("=> "),
         );
-        Self {
-            bar,
-            end,
-            started: Instant::now(),
-            steps0: 0,
-            quiet,
-        }
+        Self { bar, end, started: Instant::now(), steps0: 0, quiet }
     }
 }
 
@@ -120,23 +112,15 @@ impl StepObserver for Bar {
     fn step_done(&mut self, sim: &Simulation, r: &StepReport) {
         let frac = (sim.time / self.end).clamp(0.0, 1.0);
         self.bar.set_position((frac * 1e6) as u64);
-        let rate =
-            (sim.steps - self.steps0) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
-        let t_dimless = sim
-            .dimensionless_time()
-            .map(|t| format!(" T = {t:.3}"))
-            .unwrap_or_default();
+        let rate = (sim.steps - self.steps0) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+        let t_dimless = sim.dimensionless_time().map(|t| format!(" T = {t:.3}")).unwrap_or_default();
         self.bar.set_message(format!(
             "t = {:.4e}/{:.3e} s{t_dimless} | step {} | {} it | {:.1} steps/s",
             sim.time, self.end, sim.steps, r.newton.iterations, rate
         ));
     }
     fn step_cut(&mut self, sim: &Simulation, dt: f64, e: &StepError) {
-        self.bar.println(format!(
-            "warning: step {} at t = {:.6e} s: {e}; retrying with dt = {dt:.3e} s",
-            sim.steps + 1,
-            sim.time
-        ));
+        self.bar.println(format!("warning: step {} at t = {:.6e} s: {e}; retrying with dt = {dt:.3e} s", sim.steps + 1, sim.time));
     }
 }
 
@@ -168,28 +152,11 @@ fn thousands(n: usize) -> String {
 
 fn print_summary(s: &Summary, out: &Path) {
     let p = &s.phase_seconds;
-    let t_dimless = s
-        .dimensionless_time
-        .map(|t| format!(" (T = {t:.3})"))
-        .unwrap_or_default();
-    println!(
-        "talus: {} — {}",
-        if s.title.is_empty() {
-            &s.case
-        } else {
-            &s.title
-        },
-        if s.finished { "finished" } else { "stopped" }
-    );
+    let t_dimless = s.dimensionless_time.map(|t| format!(" (T = {t:.3})")).unwrap_or_default();
+    println!("talus: {} — {}", if s.title.is_empty() { &s.case } else { &s.title }, if s.finished { "finished" } else { "stopped" });
     println!("  case       {} ({} formulation)", s.case, s.formulation);
-    println!(
-        "  simulated  {:.6} s{t_dimless} in {} steps, {} step cuts",
-        s.simulated_time, s.steps, s.step_cuts
-    );
-    println!(
-        "  Newton     {} iterations ({:.2} per step)",
-        s.newton_iterations, s.mean_iterations_per_step
-    );
+    println!("  simulated  {:.6} s{t_dimless} in {} steps, {} step cuts", s.simulated_time, s.steps, s.step_cuts);
+    println!("  Newton     {} iterations ({:.2} per step)", s.newton_iterations, s.mean_iterations_per_step);
     println!(
         "  size       {} material points, up to {} unknowns, mass {:.6e} kg/m",
         thousands(s.particles),
@@ -204,18 +171,12 @@ fn print_summary(s: &Summary, out: &Path) {
         "  energy     kinetic {:.4e}, elastic {:.4e}, potential change {:.4e} J/m",
         s.energy.kinetic, s.energy.strain, s.energy.potential
     );
-    println!(
-        "  output     {}/ (particles.pvd, grid.pvd, time_series.csv, summary.json)",
-        out.display()
-    );
+    println!("  output     {}/ (particles.pvd, grid.pvd, time_series.csv, summary.json)", out.display());
 }
 
 fn set_threads(n: usize) -> anyhow::Result<()> {
     if n > 0 {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .context("setting up the thread pool")?;
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
     Ok(())
 }
@@ -230,31 +191,12 @@ fn main() {
 fn real_main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run {
-            case,
-            out,
-            set,
-            resume,
-            until,
-            threads,
-            verbose,
-            quiet,
-        } => {
+        Command::Run { case, out, set, resume, until, threads, verbose, quiet } => {
             let case = Case::load(&case, &set)?;
             set_threads(threads.unwrap_or(case.spec.solver.threads))?;
-            let stem = case
-                .path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("case")
-                .to_string();
+            let stem = case.path.file_stem().and_then(|s| s.to_str()).unwrap_or("case").to_string();
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
-            let opts = RunOptions {
-                out_dir: out.clone(),
-                resume,
-                verbose,
-                until,
-            };
+            let opts = RunOptions { out_dir: out.clone(), resume, verbose, until };
             let mut bar = Bar::new(quiet || verbose, case.spec.solver.end_time);
             let result = run(&case, &opts, &mut bar);
             bar.bar.finish_and_clear();
@@ -266,26 +208,11 @@ fn real_main() -> anyhow::Result<()> {
             let b = build(&case)?;
             let m = &b.model.mesh;
             println!("{}: ok", case.file());
-            println!(
-                "  grid       {} nodes, {} {:?} elements",
-                m.n_nodes(),
-                m.n_elements(),
-                m.kind
-            );
-            println!(
-                "  points     {} in {} bodies, mass {:.6e} kg/m",
-                b.particles.len(),
-                b.body_names.len(),
-                b.particles.total_mass()
-            );
+            println!("  grid       {} nodes, {} {:?} elements", m.n_nodes(), m.n_elements(), m.kind);
+            println!("  points     {} in {} bodies, mass {:.6e} kg/m", b.particles.len(), b.body_names.len(), b.particles.total_mass());
             println!(
                 "  materials  {}",
-                b.model
-                    .materials
-                    .iter()
-                    .map(|m| format!("{} ({})", m.name, m.law.name()))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                b.model.materials.iter().map(|m| format!("{} ({})", m.name, m.law.name())).collect::<Vec<_>>().join(", ")
             );
             println!(
                 "  solver     {:?}, {:?}, dt = {:e} s to {:e} s ({} steps)",
@@ -302,11 +229,7 @@ fn real_main() -> anyhow::Result<()> {
                 println!("wrote {}", f.display());
             }
         }
-        Command::Bench {
-            sizes,
-            steps,
-            iterative,
-        } => {
+        Command::Bench { sizes, steps, iterative } => {
             talus::bench::run(&sizes, steps, iterative)?;
         }
     }

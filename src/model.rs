@@ -29,20 +29,12 @@ impl Model {
     /// A model with no Dirichlet conditions.
     pub fn new(mesh: Mesh, materials: Vec<Material>, gravity: [f64; 2]) -> Self {
         let fixed = vec![[false; 2]; mesh.n_nodes()];
-        Self {
-            mesh,
-            materials,
-            gravity,
-            fixed,
-        }
+        Self { mesh, materials, gravity, fixed }
     }
 
     /// Apply a condition on a named side. Slip needs an axis-aligned side.
     pub fn constrain(&mut self, side: &str, cond: SideCondition) -> Result<(), String> {
-        let s = self
-            .mesh
-            .side(side)
-            .ok_or_else(|| format!("the mesh has no side named `{side}`"))?;
+        let s = self.mesh.side(side).ok_or_else(|| format!("the mesh has no side named `{side}`"))?;
         let comps: Vec<usize> = match cond {
             SideCondition::Free => vec![],
             SideCondition::Fixed => vec![0, 1],
@@ -53,9 +45,7 @@ impl Model {
                 } else if n[0].abs() < 1e-12 {
                     vec![1]
                 } else {
-                    return Err(format!(
-                        "slip on side `{side}` needs an axis-aligned side (normal {n:?})"
-                    ));
+                    return Err(format!("slip on side `{side}` needs an axis-aligned side (normal {n:?})"));
                 }
             }
         };
@@ -70,9 +60,6 @@ impl Model {
     /// Largest small-strain bulk modulus of the materials.
     pub fn max_bulk_modulus(&self) -> f64 {
         use crate::material::ConstitutiveLaw;
-        self.materials
-            .iter()
-            .map(|m| m.law.bulk_modulus())
-            .fold(0.0, f64::max)
+        self.materials.iter().map(|m| m.law.bulk_modulus()).fold(0.0, f64::max)
     }
 }

@@ -100,25 +100,14 @@ fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
         e.kinetic + e.strain + dpe,
         steps as f64,
         iters as f64,
-        if steps > 0 {
-            iters as f64 / steps as f64
-        } else {
-            0.0
-        },
+        if steps > 0 { iters as f64 / steps as f64 } else { 0.0 },
         sim.stats.last_residual,
         wall,
     ]);
     Row { columns, values }
 }
 
-fn summary(
-    case: &Case,
-    sim: &Simulation,
-    e0: &Energies,
-    wall: f64,
-    finished: bool,
-    error: Option<String>,
-) -> Summary {
+fn summary(case: &Case, sim: &Simulation, e0: &Energies, wall: f64, finished: bool, error: Option<String>) -> Summary {
     let e = energies(&sim.model, &sim.particles);
     Summary {
         title: case.spec.title.clone(),
@@ -137,20 +126,12 @@ fn summary(
         particles: sim.particles.len(),
         max_unknowns: sim.stats.max_unknowns,
         newton_iterations: sim.stats.newton_iterations,
-        mean_iterations_per_step: if sim.steps > 0 {
-            sim.stats.newton_iterations as f64 / sim.steps as f64
-        } else {
-            0.0
-        },
+        mean_iterations_per_step: if sim.steps > 0 { sim.stats.newton_iterations as f64 / sim.steps as f64 } else { 0.0 },
         step_cuts: sim.stats.step_cuts,
         threads: rayon::current_num_threads(),
         phase_seconds: sim.stats.times,
         mass: sim.particles.total_mass(),
-        energy: EnergySummary {
-            kinetic: e.kinetic,
-            strain: e.strain,
-            potential: e.gravitational - e0.gravitational,
-        },
+        energy: EnergySummary { kinetic: e.kinetic, strain: e.strain, potential: e.gravitational - e0.gravitational },
     }
 }
 
@@ -160,8 +141,7 @@ fn snapshot(out: &mut OutputWriter, sim: &Simulation, vtu: bool) -> anyhow::Resu
     }
     let k = out.index.particles.len();
     let pname = format!("particles_{k:05}.vtu");
-    write_particles(&out.path(&pname), &sim.particles)
-        .with_context(|| format!("writing {pname}"))?;
+    write_particles(&out.path(&pname), &sim.particles).with_context(|| format!("writing {pname}"))?;
     out.add_particles(sim.time, pname)?;
     let gname = format!("grid_{k:05}.vtu");
     let nodal = sim.stepper.nodal();
@@ -169,11 +149,9 @@ fn snapshot(out: &mut OutputWriter, sim: &Simulation, vtu: bool) -> anyhow::Resu
         mass: &nodal.mass,
         velocity: &nodal.v,
         active: &nodal.active,
-        pressure: (sim.stepper.settings.formulation == Formulation::Mixed)
-            .then(|| sim.stepper.nodal_pressure()),
+        pressure: (sim.stepper.settings.formulation == Formulation::Mixed).then(|| sim.stepper.nodal_pressure()),
     });
-    write_grid(&out.path(&gname), &sim.model, fields)
-        .with_context(|| format!("writing {gname}"))?;
+    write_grid(&out.path(&gname), &sim.model, fields).with_context(|| format!("writing {gname}"))?;
     out.add_grid(sim.time, gname)?;
     Ok(())
 }
@@ -183,8 +161,7 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
     let built = build(case)?;
     let mut sim = Simulation::new(built);
     sim.stepper.settings.verbose = opts.verbose;
-    let mut out = OutputWriter::create(&opts.out_dir)
-        .with_context(|| format!("creating {}", opts.out_dir.display()))?;
+    let mut out = OutputWriter::create(&opts.out_dir).with_context(|| format!("creating {}", opts.out_dir.display()))?;
     let e0 = energies(&sim.model, &sim.particles);
     let ck_path = out.path("checkpoint.bin");
 
@@ -198,12 +175,7 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
             );
         }
         if particles.len() != sim.particles.len() {
-            bail!(
-                "{}: checkpoint holds {} points, the case {}",
-                ck_path.display(),
-                particles.len(),
-                sim.particles.len()
-            );
+            bail!("{}: checkpoint holds {} points, the case {}", ck_path.display(), particles.len(), sim.particles.len());
         }
         sim.particles = particles;
         sim.time = clock.time;
@@ -211,13 +183,9 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
         sim.dt = clock.dt;
         sim.stats.newton_iterations = clock.newton_iterations;
         sim.stats.step_cuts = clock.step_cuts;
-        out.index = serde_json::from_str::<OutputIndex>(&clock.output_state)
-            .context("reading the checkpoint's output index")?;
+        out.index = serde_json::from_str::<OutputIndex>(&clock.output_state).context("reading the checkpoint's output index")?;
         out.truncate_after(sim.time);
-        progress.message(&format!(
-            "resuming at t = {:.6e} s (step {})",
-            sim.time, sim.steps
-        ));
+        progress.message(&format!("resuming at t = {:.6e} s (step {})", sim.time, sim.steps));
     } else {
         std::fs::write(out.path("case.toml"), &case.resolved).context("writing case.toml")?;
     }
@@ -245,16 +213,8 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
         if let Err(e) = result {
             let msg = e.to_string();
             progress.message(&format!("stopping: {msg}"));
-            out.write_json(
-                "summary.json",
-                &summary(case, &sim, &e0, wall, false, Some(msg.clone())),
-            )?;
-            bail!(
-                "{}: {msg} (outputs up to t = {:.6e} s are in {})",
-                case.file(),
-                sim.time,
-                opts.out_dir.display()
-            );
+            out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, Some(msg.clone())))?;
+            bail!("{}: {msg} (outputs up to t = {:.6e} s are in {})", case.file(), sim.time, opts.out_dir.display());
         }
         snapshot(&mut out, &sim, sim.control.vtu)?;
         let r = row(&sim, &e0, since, wall);
@@ -270,27 +230,14 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
                 step_cuts: sim.stats.step_cuts,
                 output_state: serde_json::to_string(&out.index)?,
             };
-            checkpoint::write(&ck_path, &clock, &sim.particles)
-                .context("writing checkpoint.bin")?;
+            checkpoint::write(&ck_path, &clock, &sim.particles).context("writing checkpoint.bin")?;
         }
         out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, None))?;
         progress.snapshot(&sim);
     }
     let finished = sim.time >= end * (1.0 - 1e-12);
-    let note = (!finished).then(|| {
-        format!(
-            "stopped at t = {:.6e} s as asked (--until); continue with --resume",
-            sim.time
-        )
-    });
-    let s = summary(
-        case,
-        &sim,
-        &e0,
-        wall0.elapsed().as_secs_f64(),
-        finished,
-        note,
-    );
+    let note = (!finished).then(|| format!("stopped at t = {:.6e} s as asked (--until); continue with --resume", sim.time));
+    let s = summary(case, &sim, &e0, wall0.elapsed().as_secs_f64(), finished, note);
     out.write_json("summary.json", &s)?;
     Ok(s)
 }

@@ -23,12 +23,7 @@ pub struct RunStats {
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error("step {step} at t = {time:.6e} s (dt = {dt:.3e} s) failed: {error}")]
-    StepFailed {
-        step: u64,
-        time: f64,
-        dt: f64,
-        error: StepError,
-    },
+    StepFailed { step: u64, time: f64, dt: f64, error: StepError },
 }
 
 pub struct Simulation {
@@ -84,11 +79,7 @@ impl Simulation {
             let dt = self.dt.min(target - self.time);
             match self.stepper.step(&self.model, &mut self.particles, dt) {
                 Ok(report) => {
-                    self.time = if (target - self.time - dt).abs() <= 1e-9 * dt {
-                        target
-                    } else {
-                        self.time + dt
-                    };
+                    self.time = if (target - self.time - dt).abs() <= 1e-9 * dt { target } else { self.time + dt };
                     self.steps += 1;
                     self.stats.newton_iterations += report.newton.iterations as u64;
                     self.stats.max_unknowns = self.stats.max_unknowns.max(report.unknowns);
@@ -110,12 +101,7 @@ impl Simulation {
                         self.dt = dt * 0.5;
                         obs.step_cut(self, self.dt, &error);
                     } else {
-                        return Err(RunError::StepFailed {
-                            step: self.steps + 1,
-                            time: self.time,
-                            dt,
-                            error,
-                        });
+                        return Err(RunError::StepFailed { step: self.steps + 1, time: self.time, dt, error });
                     }
                 }
             }

@@ -46,9 +46,7 @@ pub fn basis(k: usize, l: usize) -> Mat3 {
 /// Plane-strain deformation gradient from an in-plane 2×2 block (F₃₃ = 1).
 #[inline]
 pub fn plane(f2: [[f64; 2]; 2]) -> Mat3 {
-    Mat3::new(
-        f2[0][0], f2[0][1], 0.0, f2[1][0], f2[1][1], 0.0, 0.0, 0.0, 1.0,
-    )
+    Mat3::new(f2[0][0], f2[0][1], 0.0, f2[1][0], f2[1][1], 0.0, 0.0, 0.0, 1.0)
 }
 
 /// Push a symmetric tensor forward: f a fᵀ.
@@ -71,9 +69,7 @@ pub struct Tangent {
 
 impl Tangent {
     pub fn zeros() -> Self {
-        Self {
-            d: [[Mat3::zeros(); 3]; 3],
-        }
+        Self { d: [[Mat3::zeros(); 3]; 3] }
     }
 
     /// Fill the tangent from a directional-derivative function.

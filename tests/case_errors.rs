@@ -43,10 +43,7 @@ fn expect(overrides: &[&str], parts: &[&str]) {
     for p in parts {
         assert!(e.contains(p), "error for {overrides:?} lacks {p:?}: {e}");
     }
-    assert!(
-        e.starts_with("case.toml") || e.starts_with("--set"),
-        "no file named: {e}"
-    );
+    assert!(e.starts_with("case.toml") || e.starts_with("--set"), "no file named: {e}");
 }
 
 #[test]
@@ -58,61 +55,25 @@ fn the_base_case_is_valid() {
 
 #[test]
 fn bad_values_name_key_and_value() {
-    expect(
-        &["materials.sand.density=-1.0"],
-        &["materials.sand.density", "-1.0", "positive"],
-    );
-    expect(
-        &["materials.sand.poisson_ratio=0.5"],
-        &["materials.sand.poisson_ratio", "0.5"],
-    );
-    expect(
-        &["materials.sand.friction_angle=30.0"],
-        &["friction_angle", "not both"],
-    );
-    expect(
-        &["materials.sand.dilatancy_angle=45.0"],
-        &["dilatancy_angle", "45.0"],
-    );
+    expect(&["materials.sand.density=-1.0"], &["materials.sand.density", "-1.0", "positive"]);
+    expect(&["materials.sand.poisson_ratio=0.5"], &["materials.sand.poisson_ratio", "0.5"]);
+    expect(&["materials.sand.friction_angle=30.0"], &["friction_angle", "not both"]);
+    expect(&["materials.sand.dilatancy_angle=45.0"], &["dilatancy_angle", "45.0"]);
     expect(&["solver.dt=0.0"], &["solver.dt", "0.0", "positive"]);
-    expect(
-        &["solver.dt=1.0"],
-        &["solver.dt", "exceeds solver.end_time"],
-    );
-    expect(
-        &["solver.time_scheme=bossak", "solver.bossak_alpha=-0.5"],
-        &["solver.bossak_alpha", "-0.5"],
-    );
-    expect(
-        &["grid.cell_size=0.03"],
-        &["grid.cell_size", "0.03", "does not divide"],
-    );
-    expect(
-        &["bodies.0.max=[1.2, 0.3]"],
-        &["bodies[0]", "leaves the grid"],
-    );
-    expect(
-        &["bodies.0.material=\"snd\""],
-        &["bodies[0].material", "snd", "sand"],
-    );
-    expect(
-        &["bodies.0.points_per_cell=5"],
-        &["bodies[0].points_per_cell", "5"],
-    );
+    expect(&["solver.dt=1.0"], &["solver.dt", "exceeds solver.end_time"]);
+    expect(&["solver.time_scheme=bossak", "solver.bossak_alpha=-0.5"], &["solver.bossak_alpha", "-0.5"]);
+    expect(&["grid.cell_size=0.03"], &["grid.cell_size", "0.03", "does not divide"]);
+    expect(&["bodies.0.max=[1.2, 0.3]"], &["bodies[0]", "leaves the grid"]);
+    expect(&["bodies.0.material=\"snd\""], &["bodies[0].material", "snd", "sand"]);
+    expect(&["bodies.0.points_per_cell=5"], &["bodies[0].points_per_cell", "5"]);
     expect(&["output.every=-1.0"], &["output.every", "-1.0"]);
 }
 
 #[test]
 fn unknown_keys_and_types_name_the_path() {
     expect(&["solver.dtt=1e-4"], &["solver", "unknown field `dtt`"]);
-    expect(
-        &["materials.sand.frction_angle=30.0"],
-        &["materials.sand", "frction_angle"],
-    );
-    expect(
-        &["solver.formulation=\"mixd\""],
-        &["solver.formulation", "mixd"],
-    );
+    expect(&["materials.sand.frction_angle=30.0"], &["materials.sand", "frction_angle"]);
+    expect(&["solver.formulation=\"mixd\""], &["solver.formulation", "mixd"]);
     expect(&["solver.dt=\"fast\""], &["solver.dt"]);
     expect(&["grid.min=[0.0]"], &["grid.min"]);
     expect(&["nosuch.key=1"], &["unknown field `nosuch`"]);
@@ -120,8 +81,6 @@ fn unknown_keys_and_types_name_the_path() {
 
 #[test]
 fn syntax_errors_point_at_the_line() {
-    let e = Case::from_str("[grid\nmin = 1", Path::new("broken.toml"), &[])
-        .unwrap_err()
-        .to_string();
+    let e = Case::from_str("[grid\nmin = 1", Path::new("broken.toml"), &[]).unwrap_err().to_string();
     assert!(e.starts_with("broken.toml") && e.contains("line 1"), "{e}");
 }

@@ -53,14 +53,7 @@ fn exact_u(k: f64, g: f64, y: f64) -> f64 {
 }
 
 /// Settle the column; returns the relative error of the top points' displacement.
-fn settle(
-    n: usize,
-    kind: ElementKind,
-    ppc: usize,
-    scheme: TimeScheme,
-    steps: usize,
-    dt: f64,
-) -> (f64, f64) {
+fn settle(n: usize, kind: ElementKind, ppc: usize, scheme: TimeScheme, steps: usize, dt: f64) -> (f64, f64) {
     let h = H0 / n as f64;
     let mesh = grid([0.0, 0.0], [W, 1.25 * H0], h, kind, Diagonal::Right);
     // E = 150 kPa, ν = 0.3: about 10% compression at the base (large strain).
@@ -70,23 +63,11 @@ fn settle(
         _ => unreachable!(),
     };
     let mut model = Model::new(mesh, vec![mat], [0.0, -G]);
-    constrain(
-        &mut model,
-        &[
-            ("left", SideCondition::Slip),
-            ("right", SideCondition::Slip),
-            ("bottom", SideCondition::Slip),
-        ],
-    );
+    constrain(&mut model, &[("left", SideCondition::Slip), ("right", SideCondition::Slip), ("bottom", SideCondition::Slip)]);
     let mut p = Particles::default();
     fill_rectangle(&model, &mut p, [0.0, 0.0], [W, H0], h, ppc, [0.0, 0.0]);
     let x0 = p.x.clone();
-    let mut stepper = Stepper::new(StepSettings {
-        scheme,
-        rel_tol: 1e-9,
-        max_iterations: 30,
-        ..Default::default()
-    });
+    let mut stepper = Stepper::new(StepSettings { scheme, rel_tol: 1e-9, max_iterations: 30, ..Default::default() });
     for _ in 0..steps {
         stepper.step(&model, &mut p, dt).expect("step");
     }

@@ -19,41 +19,19 @@ fn rigid_translation_preserves_velocity_exactly_and_creates_no_stress() {
             let model = Model::new(mesh, vec![neo_hookean(1000.0, 1e6, 0.3)], [0.0, 0.0]);
             let mut p = Particles::default();
             let v = [3.0, -1.0];
-            fill_rectangle(
-                &model,
-                &mut p,
-                [0.23, 0.41],
-                [0.77, 0.83],
-                h,
-                if kind == ElementKind::Tri3 { 6 } else { 4 },
-                v,
-            );
+            fill_rectangle(&model, &mut p, [0.23, 0.41], [0.77, 0.83], h, if kind == ElementKind::Tri3 { 6 } else { 4 }, v);
             let x0 = p.x.clone();
-            let mut st = Stepper::new(StepSettings {
-                formulation,
-                ..Default::default()
-            });
+            let mut st = Stepper::new(StepSettings { formulation, ..Default::default() });
             let dt = 0.01;
             for _ in 0..30 {
                 st.step(&model, &mut p, dt).unwrap();
             }
             for i in 0..p.len() {
-                assert!(
-                    (p.v[i][0] - v[0]).abs() < 1e-12 && (p.v[i][1] - v[1]).abs() < 1e-12,
-                    "velocity {:?}",
-                    p.v[i]
-                );
+                assert!((p.v[i][0] - v[0]).abs() < 1e-12 && (p.v[i][1] - v[1]).abs() < 1e-12, "velocity {:?}", p.v[i]);
                 let moved = [p.x[i][0] - x0[i][0], p.x[i][1] - x0[i][1]];
-                assert!(
-                    (moved[0] - 0.9).abs() < 1e-11 && (moved[1] + 0.3).abs() < 1e-11,
-                    "moved {moved:?}"
-                );
+                assert!((moved[0] - 0.9).abs() < 1e-11 && (moved[1] + 0.3).abs() < 1e-11, "moved {moved:?}");
                 // Stress of a strain of round-off size: E · 1e-14.
-                assert!(
-                    p.stress[i].abs().max() < 1e6 * 1e-12,
-                    "stress {}",
-                    p.stress[i]
-                );
+                assert!(p.stress[i].abs().max() < 1e6 * 1e-12, "stress {}", p.stress[i]);
             }
         }
     }
@@ -61,31 +39,14 @@ fn rigid_translation_preserves_velocity_exactly_and_creates_no_stress() {
 
 /// Free axial vibration of a bar fixed at x = 0 (plane strain, ν = 0: 1D wave speed √(E/ρ)),
 /// started in its first mode, v(x) = v₀ sin(πx/2L). Returns (period, energy history).
-fn vibrate(
-    n_cells: usize,
-    steps_per_period: usize,
-    periods: usize,
-    formulation: Formulation,
-) -> (f64, f64, Vec<f64>) {
+fn vibrate(n_cells: usize, steps_per_period: usize, periods: usize, formulation: Formulation) -> (f64, f64, Vec<f64>) {
     let (l, e, rho) = (1.0f64, 1e6f64, 1000.0f64);
     let omega = std::f64::consts::PI / (2.0 * l) * (e / rho).sqrt();
     let t1 = 2.0 * std::f64::consts::PI / omega;
     let h = l / n_cells as f64;
-    let mesh = grid(
-        [0.0, 0.0],
-        [1.25 * l, 2.0 * h],
-        h,
-        ElementKind::Tri3,
-        Diagonal::Right,
-    );
+    let mesh = grid([0.0, 0.0], [1.25 * l, 2.0 * h], h, ElementKind::Tri3, Diagonal::Right);
     let mut model = Model::new(mesh, vec![neo_hookean(rho, e, 0.0)], [0.0, 0.0]);
-    constrain(
-        &mut model,
-        &[
-            ("left", SideCondition::Slip),
-            ("bottom", SideCondition::Slip),
-        ],
-    );
+    constrain(&mut model, &[("left", SideCondition::Slip), ("bottom", SideCondition::Slip)]);
     let mut p = Particles::default();
     fill_rectangle(&model, &mut p, [0.0, 0.0], [l, 2.0 * h], h, 6, [0.0, 0.0]);
     let v0 = 0.01; // m/s: strain amplitude v₀/c ≈ 3e-4, linear regime
@@ -93,11 +54,7 @@ fn vibrate(
         p.v[i][0] = v0 * (std::f64::consts::PI * p.x[i][0] / (2.0 * l)).sin();
     }
     let tip: Vec<usize> = (0..p.len()).filter(|&i| p.x[i][0] > l - h / 2.0).collect();
-    let mut st = Stepper::new(StepSettings {
-        formulation,
-        rel_tol: 1e-10,
-        ..Default::default()
-    });
+    let mut st = Stepper::new(StepSettings { formulation, rel_tol: 1e-10, ..Default::default() });
     let dt = t1 / steps_per_period as f64;
     let energy = |p: &Particles| {
         let e = talus::measure::energy::energies(&model, p);
@@ -159,39 +116,20 @@ fn energy_loss_of_the_mapping_is_second_order_in_the_cell_size() {
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let h = 0.02;
-            let mesh = grid(
-                [-0.2, 0.0],
-                [0.2, 0.2],
-                h,
-                ElementKind::Tri3,
-                Diagonal::Right,
-            );
+            let mesh = grid([-0.2, 0.0], [0.2, 0.2], h, ElementKind::Tri3, Diagonal::Right);
             let sand = talus::material::Material {
                 name: "sand".into(),
                 density: 2200.0,
-                law: talus::material::Law::DruckerPrager(talus::material::DruckerPrager::new(
-                    200e3,
-                    0.29,
-                    0.633f64.atan(),
-                    0.0,
-                    0.0,
-                )),
+                law: talus::material::Law::DruckerPrager(talus::material::DruckerPrager::new(200e3, 0.29, 0.633f64.atan(), 0.0, 0.0)),
             };
             let mut model = Model::new(mesh, vec![sand], [0.0, -9.81]);
             constrain(&mut model, &[("bottom", SideCondition::Fixed)]);
             let mut p = Particles::default();
             fill_rectangle(&model, &mut p, [-0.05, 0.0], [0.05, 0.15], h, 6, [0.0, 0.0]);
-            let mut st = Stepper::new(StepSettings {
-                formulation: Formulation::Mixed,
-                scheme: TimeScheme::Newmark,
-                ..Default::default()
-            });
+            let mut st = Stepper::new(StepSettings { formulation: Formulation::Mixed, scheme: TimeScheme::Newmark, ..Default::default() });
             for _ in 0..20 {
                 st.step(&model, &mut p, 2e-3).unwrap();
             }
@@ -201,12 +139,6 @@ fn results_do_not_depend_on_the_thread_count() {
     let (x1, s1) = run(1);
     let (x2, s2) = run(2);
     let (x3, s3) = run(3);
-    assert!(
-        x1 == x2 && x1 == x3,
-        "positions differ with the thread count"
-    );
-    assert!(
-        s1 == s2 && s1 == s3,
-        "stresses differ with the thread count"
-    );
+    assert!(x1 == x2 && x1 == x3, "positions differ with the thread count");
+    assert!(s1 == s2 && s1 == s3, "stresses differ with the thread count");
 }

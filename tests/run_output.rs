@@ -42,12 +42,7 @@ fn case(overrides: &[&str]) -> Case {
 }
 
 fn opts(dir: &Path) -> RunOptions {
-    RunOptions {
-        out_dir: dir.to_path_buf(),
-        resume: false,
-        verbose: false,
-        until: None,
-    }
+    RunOptions { out_dir: dir.to_path_buf(), resume: false, verbose: false, until: None }
 }
 
 #[test]
@@ -57,24 +52,12 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
     assert!(s.finished && s.steps == 20);
     // Five snapshots (t = 0 and every 0.01 s), each a readable VTU with every point and field.
     for k in 0..5 {
-        let v =
-            vtkio::Vtk::import(dir.join(format!("particles_{k:05}.vtu"))).expect("VTU reads back");
-        let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = v.data else {
-            panic!("not an unstructured grid")
-        };
-        let vtkio::model::Piece::Inline(p) = &pieces[0] else {
-            panic!("not inline")
-        };
+        let v = vtkio::Vtk::import(dir.join(format!("particles_{k:05}.vtu"))).expect("VTU reads back");
+        let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = v.data else { panic!("not an unstructured grid") };
+        let vtkio::model::Piece::Inline(p) = &pieces[0] else { panic!("not inline") };
         assert_eq!(p.num_points(), s.particles);
         let names: Vec<&str> = p.data.point.iter().map(|a| a.name()).collect();
-        for f in [
-            "displacement",
-            "velocity",
-            "stress",
-            "pressure",
-            "plastic_strain",
-            "J",
-        ] {
+        for f in ["displacement", "velocity", "stress", "pressure", "plastic_strain", "J"] {
             assert!(names.contains(&f), "{f} missing from {names:?}");
         }
         assert!(dir.join(format!("grid_{k:05}.vtu")).exists());
@@ -85,18 +68,11 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 6);
     assert!(lines[0].starts_with("step,time,dt,kinetic_energy,strain_energy,potential_energy"));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["finished"], true);
     assert_eq!(summary["steps"], 20);
     // No temporary file is left behind.
-    assert!(
-        std::fs::read_dir(&dir).unwrap().all(|e| !e
-            .unwrap()
-            .file_name()
-            .to_string_lossy()
-            .ends_with(".tmp"))
-    );
+    assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -104,53 +80,19 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
 fn an_interrupted_run_resumes_to_the_same_numbers() {
     let (a, b) = (tmp("whole"), tmp("halves"));
     run(&case(&[]), &opts(&a), &mut ()).unwrap();
-    let first = run(
-        &case(&[]),
-        &RunOptions {
-            until: Some(0.02),
-            ..opts(&b)
-        },
-        &mut (),
-    )
-    .unwrap();
+    let first = run(&case(&[]), &RunOptions { until: Some(0.02), ..opts(&b) }, &mut ()).unwrap();
     assert!(!first.finished && (first.simulated_time - 0.02).abs() < 1e-12);
-    let second = run(
-        &case(&[]),
-        &RunOptions {
-            resume: true,
-            ..opts(&b)
-        },
-        &mut (),
-    )
-    .unwrap();
+    let second = run(&case(&[]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap();
     assert!(second.finished && second.steps == 20);
     let (_, pa) = checkpoint::read(&a.join("checkpoint.bin")).unwrap();
     let (_, pb) = checkpoint::read(&b.join("checkpoint.bin")).unwrap();
-    assert!(
-        pa.x == pb.x && pa.v == pb.v && pa.stress == pb.stress,
-        "resumed run differs"
-    );
+    assert!(pa.x == pb.x && pa.v == pb.v && pa.stress == pb.stress, "resumed run differs");
     assert_eq!(
-        std::fs::read_to_string(a.join("time_series.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        std::fs::read_to_string(b.join("time_series.csv"))
-            .unwrap()
-            .lines()
-            .count()
+        std::fs::read_to_string(a.join("time_series.csv")).unwrap().lines().count(),
+        std::fs::read_to_string(b.join("time_series.csv")).unwrap().lines().count()
     );
     // Resuming with a different case is refused.
-    let e = run(
-        &case(&["solver.dt=1e-3"]),
-        &RunOptions {
-            resume: true,
-            ..opts(&b)
-        },
-        &mut (),
-    )
-    .unwrap_err()
-    .to_string();
+    let e = run(&case(&["solver.dt=1e-3"]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap_err().to_string();
     assert!(e.contains("differs"), "{e}");
     std::fs::remove_dir_all(&a).ok();
     std::fs::remove_dir_all(&b).ok();
@@ -160,16 +102,7 @@ fn an_interrupted_run_resumes_to_the_same_numbers() {
 fn a_step_that_fails_is_cut_and_the_run_goes_on() {
     // Two Newton iterations cannot meet 1e-10 at Δt = 0.02 s: the step is halved until they can.
     let dir = tmp("cut");
-    let s = run(
-        &case(&[
-            "solver.dt=0.02",
-            "solver.max_iterations=2",
-            "solver.rel_tol=1e-10",
-        ]),
-        &opts(&dir),
-        &mut (),
-    )
-    .unwrap();
+    let s = run(&case(&["solver.dt=0.02", "solver.max_iterations=2", "solver.rel_tol=1e-10"]), &opts(&dir), &mut ()).unwrap();
     assert!(s.finished, "{:?}", s.error);
     assert!(s.step_cuts > 0);
     std::fs::remove_dir_all(&dir).ok();
@@ -178,23 +111,11 @@ fn a_step_that_fails_is_cut_and_the_run_goes_on() {
 #[test]
 fn a_step_that_keeps_failing_stops_the_run_and_keeps_the_output() {
     let dir = tmp("fail");
-    let e = run(
-        &case(&[
-            "solver.max_iterations=1",
-            "solver.rel_tol=1e-12",
-            "solver.max_step_cuts=1",
-        ]),
-        &opts(&dir),
-        &mut (),
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        e.contains("step 1") && e.contains("dt =") && e.contains("Newton did not converge"),
-        "{e}"
-    );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let e = run(&case(&["solver.max_iterations=1", "solver.rel_tol=1e-12", "solver.max_step_cuts=1"]), &opts(&dir), &mut ())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("step 1") && e.contains("dt =") && e.contains("Newton did not converge"), "{e}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["finished"], false);
     assert!(summary["error"].as_str().unwrap().contains("Newton"));
     assert!(vtkio::Vtk::import(dir.join("particles_00000.vtu")).is_ok());

@@ -6,7 +6,7 @@
 mod common;
 use common::*;
 use talus::grid::{Diagonal, ElementKind};
-use talus::linalg::{DofMap, NONE, Pattern};
+use talus::linalg::{DofMap, LinearSolverKind, NONE, Pattern};
 use talus::material::{DruckerPrager, Law, Material};
 use talus::model::{Model, SideCondition};
 use talus::particles::Particles;
@@ -19,11 +19,7 @@ fn sand() -> Material {
     // Seed sand with a little cohesion so that the test state is plastic but not at the apex.
     let mut dp = DruckerPrager::new(200e3, 0.29, 0.633f64.atan(), 0.0, 300.0);
     dp.hardening.modulus = 1e4;
-    Material {
-        name: "sand".into(),
-        density: 2200.0,
-        law: Law::DruckerPrager(dp),
-    }
+    Material { name: "sand".into(), density: 2200.0, law: Law::DruckerPrager(dp) }
 }
 
 /// A small block of points on a 4×3 grid, deformed by a prescribed smooth field.
@@ -33,15 +29,7 @@ fn setup(kind: ElementKind, material: Material) -> (Model, Particles) {
     let mut model = Model::new(mesh, vec![material], [0.0, -9.81]);
     constrain(&mut model, &[("bottom", SideCondition::Fixed)]);
     let mut p = Particles::default();
-    fill_rectangle(
-        &model,
-        &mut p,
-        [0.02, 0.0],
-        [0.37, 0.26],
-        h / 2.0,
-        if kind == ElementKind::Tri3 { 3 } else { 4 },
-        [0.0, 0.0],
-    );
+    fill_rectangle(&model, &mut p, [0.02, 0.0], [0.37, 0.26], h / 2.0, if kind == ElementKind::Tri3 { 3 } else { 4 }, [0.0, 0.0]);
     (model, p)
 }
 
@@ -56,31 +44,15 @@ fn tangent_error(kind: ElementKind, material: Material, mixed: bool, amplitude: 
     p2g(mesh, &p, &loc, model.gravity, &model.fixed, &mut nodal);
     let ndn = if mixed { 3 } else { 2 };
     let dofs = DofMap::new(ndn, &nodal.active, &model.fixed);
-    let (pattern, scatter) = Pattern::build(
-        loc.active.iter().map(|&e| mesh.element(e as usize)),
-        mesh.kind.nodes(),
-        &dofs,
-    );
-    let inp = AssemblyInput {
-        mesh,
-        particles: &p,
-        materials: &model.materials,
-        located: &loc,
-        scatter: &scatter,
-        mixed,
-        stabilization: 1.0,
-    };
+    let (pattern, scatter) = Pattern::build(loc.active.iter().map(|&e| mesh.element(e as usize)), mesh.kind.nodes(), &dofs);
+    let inp =
+        AssemblyInput { mesh, particles: &p, materials: &model.materials, located: &loc, scatter: &scatter, mixed, stabilization: 1.0 };
     let nn = mesh.n_nodes();
     // A smooth shear + compression field plus a pressure field.
     let mut du: Vec<[f64; 2]> = mesh
         .nodes
         .iter()
-        .map(|x| {
-            [
-                amplitude * (0.8 * x[1] + 0.3 * (7.0 * x[0]).sin()),
-                -amplitude * (0.5 * x[1] + 0.2 * x[0] * x[1]),
-            ]
-        })
+        .map(|x| [amplitude * (0.8 * x[1] + 0.3 * (7.0 * x[0]).sin()), -amplitude * (0.5 * x[1] + 0.2 * x[0] * x[1])])
         .collect();
     for n in 0..nn {
         for c in 0..2 {
@@ -89,11 +61,7 @@ fn tangent_error(kind: ElementKind, material: Material, mixed: bool, amplitude: 
             }
         }
     }
-    let mut pi: Vec<f64> = mesh
-        .nodes
-        .iter()
-        .map(|x| -2e3 * (0.3 - x[1]) - 100.0 * x[0])
-        .collect();
+    let mut pi: Vec<f64> = mesh.nodes.iter().map(|x| -2e3 * (0.3 - x[1]) - 100.0 * x[0]).collect();
     let mut buf = AssemblyBuffers::default();
     let n = pattern.n;
     let mut r0 = vec![0.0; n];
@@ -117,11 +85,7 @@ fn tangent_error(kind: ElementKind, material: Material, mixed: bool, amplitude: 
             }
             let h = if c < 2 { 1e-7 } else { 1e-7 * 2e3 };
             let set = |du: &mut Vec<[f64; 2]>, pi: &mut Vec<f64>, s: f64| {
-                if c < 2 {
-                    du[node][c] += s
-                } else {
-                    pi[node] += s
-                }
+                if c < 2 { du[node][c] += s } else { pi[node] += s }
             };
             set(&mut du, &mut pi, h);
             assemble(&inp, &du, &pi, false, &mut buf, &mut rp, &mut scratch).unwrap();
@@ -159,13 +123,11 @@ fn mixed_tangent_matches_finite_differences() {
     }
 }
 
-/// Observed order of convergence log(r_{k+1}/r_k)/log(r_k/r_{k-1}) over the last iterations
-/// above round-off.
+/// Observed order of convergence log(r_{k+1}/r_k)/log(r_k/r_{k-1}) over the iterations above
+/// round-off (1e-11 of the force scale).
 fn newton_orders(res: &[f64]) -> Vec<f64> {
-    let r: Vec<f64> = res.iter().cloned().filter(|&v| v > 1e-13).collect();
-    r.windows(3)
-        .map(|w| (w[2] / w[1]).ln() / (w[1] / w[0]).ln())
-        .collect()
+    let r: Vec<f64> = res.iter().cloned().filter(|&v| v > 1e-11).collect();
+    r.windows(3).map(|w| (w[2] / w[1]).ln() / (w[1] / w[0]).ln()).collect()
 }
 
 #[test]
@@ -173,27 +135,19 @@ fn newton_converges_quadratically_on_a_nonlinear_elastic_step() {
     // A soft Neo-Hookean block dropped under gravity with a large step: strongly nonlinear.
     for mixed in [false, true] {
         let h = 0.05;
-        let mesh = grid(
-            [0.0, 0.0],
-            [0.5, 0.5],
-            h,
-            ElementKind::Tri3,
-            Diagonal::Right,
-        );
+        let mesh = grid([0.0, 0.0], [0.5, 0.5], h, ElementKind::Tri3, Diagonal::Right);
         let mut model = Model::new(mesh, vec![neo_hookean(1000.0, 2e4, 0.3)], [0.0, -9.81]);
         constrain(&mut model, &[("bottom", SideCondition::Fixed)]);
         let mut p = Particles::default();
         fill_rectangle(&model, &mut p, [0.1, 0.0], [0.4, 0.3], h, 3, [0.0, 0.0]);
-        let formulation = if mixed {
-            Formulation::Mixed
-        } else {
-            Formulation::Irreducible
-        };
+        let formulation = if mixed { Formulation::Mixed } else { Formulation::Irreducible };
         let mut st = Stepper::new(StepSettings {
             formulation,
             scheme: TimeScheme::QuasiStatic,
             rel_tol: 1e-12,
             max_iterations: 30,
+            reuse_tangent: false,
+            linear_solver: LinearSolverKind::Direct,
             ..Default::default()
         });
         let r = st.step(&model, &mut p, 1.0).unwrap();
@@ -213,32 +167,18 @@ fn newton_converges_quadratically_in_a_plastic_step() {
     // most points yield. Quadratic convergence needs the consistent elastoplastic tangent.
     for mixed in [false, true] {
         let h = 0.02;
-        let mesh = grid(
-            [0.0, 0.0],
-            [0.3, 0.14],
-            h,
-            ElementKind::Tri3,
-            Diagonal::Right,
-        );
+        let mesh = grid([0.0, 0.0], [0.3, 0.14], h, ElementKind::Tri3, Diagonal::Right);
         let mut model = Model::new(mesh, vec![sand()], [0.0, -9.81]);
-        constrain(
-            &mut model,
-            &[
-                ("bottom", SideCondition::Fixed),
-                ("left", SideCondition::Slip),
-            ],
-        );
+        constrain(&mut model, &[("bottom", SideCondition::Fixed), ("left", SideCondition::Slip)]);
         let mut p = Particles::default();
         fill_rectangle(&model, &mut p, [0.0, 0.0], [0.08, 0.12], h, 6, [0.0, 0.0]);
-        let formulation = if mixed {
-            Formulation::Mixed
-        } else {
-            Formulation::Irreducible
-        };
+        let formulation = if mixed { Formulation::Mixed } else { Formulation::Irreducible };
         let mut st = Stepper::new(StepSettings {
             formulation,
             rel_tol: 1e-12,
             max_iterations: 30,
+            reuse_tangent: false,
+            linear_solver: LinearSolverKind::Direct,
             ..Default::default()
         });
         let mut last = None;
@@ -248,15 +188,8 @@ fn newton_converges_quadratically_in_a_plastic_step() {
         let r = last.unwrap();
         let plastic = p.regime.iter().filter(|&&g| g == 1).count();
         let orders = newton_orders(&r.newton.residuals);
-        eprintln!(
-            "mixed = {mixed}: {plastic} of {} points plastic; residuals {:?}\n  orders {orders:.2?}",
-            p.len(),
-            r.newton.residuals
-        );
-        assert!(
-            plastic > p.len() / 4,
-            "not a plastic step: {plastic} plastic points"
-        );
+        eprintln!("mixed = {mixed}: {plastic} of {} points plastic; residuals {:?}\n  orders {orders:.2?}", p.len(), r.newton.residuals);
+        assert!(plastic > p.len() / 4, "not a plastic step: {plastic} plastic points");
         assert!(*orders.last().unwrap() > 1.6, "orders {orders:?}");
     }
 }

@@ -21,19 +21,11 @@ pub struct Case {
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
     #[error("{file}: cannot read the case: {source}")]
-    Io {
-        file: String,
-        source: std::io::Error,
-    },
+    Io { file: String, source: std::io::Error },
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
     #[error("{file}: {key} = {value}: {message}")]
-    Invalid {
-        file: String,
-        key: String,
-        value: String,
-        message: String,
-    },
+    Invalid { file: String, key: String, value: String, message: String },
     #[error("--set {message}")]
     Override { message: String },
 }
@@ -41,10 +33,7 @@ pub enum CaseError {
 impl Case {
     /// Read a case file and apply `key.path=value` overrides.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io {
-            file: path.display().to_string(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io { file: path.display().to_string(), source })?;
         Self::from_str(&text, path, overrides)
     }
 
@@ -52,41 +41,20 @@ impl Case {
     pub fn from_str(text: &str, path: &Path, overrides: &[String]) -> Result<Self, CaseError> {
         let file = path.display().to_string();
         let mut table: toml::Table =
-            text.parse()
-                .map_err(|e: toml::de::Error| CaseError::Parse {
-                    file: file.clone(),
-                    message: e.to_string(),
-                })?;
+            text.parse().map_err(|e: toml::de::Error| CaseError::Parse { file: file.clone(), message: e.to_string() })?;
         for o in overrides {
             overrides::apply(&mut table, o).map_err(|message| CaseError::Override { message })?;
         }
         let resolved = toml::to_string(&table).unwrap_or_default();
-        let spec: CaseFile =
-            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                let at = e.path().to_string();
-                // toml appends the table it was reading ("in `solver`"): the path already says it.
-                let inner: String = e
-                    .into_inner()
-                    .to_string()
-                    .lines()
-                    .filter(|l| !l.starts_with("in `") && !l.trim().is_empty())
-                    .collect::<Vec<_>>()
-                    .join(" ");
-                let message = if at.is_empty() || at == "." {
-                    inner
-                } else {
-                    format!("{at}: {inner}")
-                };
-                CaseError::Parse {
-                    file: file.clone(),
-                    message,
-                }
-            })?;
-        Ok(Self {
-            path: path.to_path_buf(),
-            spec,
-            resolved,
-        })
+        let spec: CaseFile = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let at = e.path().to_string();
+            // toml appends the table it was reading ("in `solver`"): the path already says it.
+            let inner: String =
+                e.into_inner().to_string().lines().filter(|l| !l.starts_with("in `") && !l.trim().is_empty()).collect::<Vec<_>>().join(" ");
+            let message = if at.is_empty() || at == "." { inner } else { format!("{at}: {inner}") };
+            CaseError::Parse { file: file.clone(), message }
+        })?;
+        Ok(Self { path: path.to_path_buf(), spec, resolved })
     }
 
     pub fn file(&self) -> String {
@@ -95,8 +63,6 @@ impl Case {
 
     /// A short stable hash of the resolved case (FNV-1a), to check a resume.
     pub fn fingerprint(&self) -> u64 {
-        self.resolved.bytes().fold(0xcbf29ce484222325u64, |h, b| {
-            (h ^ b as u64).wrapping_mul(0x100000001b3)
-        })
+        self.resolved.bytes().fold(0xcbf29ce484222325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
     }
 }

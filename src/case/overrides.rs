@@ -9,9 +9,7 @@ use toml::{Table, Value};
 
 /// Apply one `key.path=value` override to a parsed case.
 pub fn apply(table: &mut Table, assignment: &str) -> Result<(), String> {
-    let (path, raw) = assignment
-        .split_once('=')
-        .ok_or_else(|| format!("`{assignment}`: expected key.path=value"))?;
+    let (path, raw) = assignment.split_once('=').ok_or_else(|| format!("`{assignment}`: expected key.path=value"))?;
     let path = path.trim();
     let segments: Vec<&str> = path.split('.').collect();
     if segments.iter().any(|s| s.is_empty()) {
@@ -30,11 +28,7 @@ fn assign(root: &mut Value, path: &str, segments: &[&str], value: Value) -> Resu
     let mut here = root;
     let mut walked = String::new();
     for seg in parents {
-        walked = if walked.is_empty() {
-            seg.to_string()
-        } else {
-            format!("{walked}.{seg}")
-        };
+        walked = if walked.is_empty() { seg.to_string() } else { format!("{walked}.{seg}") };
         here = step(here, seg).ok_or_else(|| format!("`{path}`: the case has no `{walked}`"))?;
     }
     match here {
@@ -43,13 +37,9 @@ fn assign(root: &mut Value, path: &str, segments: &[&str], value: Value) -> Resu
             Ok(())
         }
         Value::Array(a) => {
-            let i: usize = last
-                .parse()
-                .map_err(|_| format!("`{path}`: `{walked}` is an array; index it with a number"))?;
+            let i: usize = last.parse().map_err(|_| format!("`{path}`: `{walked}` is an array; index it with a number"))?;
             let n = a.len();
-            let slot = a
-                .get_mut(i)
-                .ok_or_else(|| format!("`{path}`: `{walked}` has {n} entries"))?;
+            let slot = a.get_mut(i).ok_or_else(|| format!("`{path}`: `{walked}` has {n} entries"))?;
             *slot = value;
             Ok(())
         }
@@ -59,10 +49,7 @@ fn assign(root: &mut Value, path: &str, segments: &[&str], value: Value) -> Resu
 
 fn step<'a>(v: &'a mut Value, seg: &str) -> Option<&'a mut Value> {
     match v {
-        Value::Table(t) => Some(
-            t.entry(seg.to_string())
-                .or_insert_with(|| Value::Table(Table::new())),
-        ),
+        Value::Table(t) => Some(t.entry(seg.to_string()).or_insert_with(|| Value::Table(Table::new()))),
         Value::Array(a) => seg.parse::<usize>().ok().and_then(move |i| a.get_mut(i)),
         _ => None,
     }
@@ -81,9 +68,7 @@ mod tests {
 
     #[test]
     fn overrides_set_nested_and_indexed_keys() {
-        let mut t: Table = "[solver]\ndt = 1e-5\n[[bodies]]\nvelocity = [0.0, 0.0]\n"
-            .parse()
-            .unwrap();
+        let mut t: Table = "[solver]\ndt = 1e-5\n[[bodies]]\nvelocity = [0.0, 0.0]\n".parse().unwrap();
         apply(&mut t, "solver.dt=2e-4").unwrap();
         apply(&mut t, "solver.formulation=mixed").unwrap();
         apply(&mut t, "bodies.0.velocity=[1.0, 2.0]").unwrap();
@@ -92,16 +77,8 @@ mod tests {
         assert_eq!(t["bodies"][0]["velocity"][1].as_float(), Some(2.0));
         apply(&mut t, "output.every=0.5").unwrap();
         assert_eq!(t["output"]["every"].as_float(), Some(0.5));
-        assert!(
-            apply(&mut t, "bodies.3.velocity=1")
-                .unwrap_err()
-                .contains("no `bodies.3`")
-        );
-        assert!(
-            apply(&mut t, "solver.dt.x=1")
-                .unwrap_err()
-                .contains("not a table")
-        );
+        assert!(apply(&mut t, "bodies.3.velocity=1").unwrap_err().contains("no `bodies.3`"));
+        assert!(apply(&mut t, "solver.dt.x=1").unwrap_err().contains("not a table"));
         assert!(apply(&mut t, "solver").is_err());
     }
 }

@@ -97,9 +97,7 @@ pub struct LoadsSpec {
 
 impl Default for LoadsSpec {
     fn default() -> Self {
-        Self {
-            gravity: default_gravity(),
-        }
+        Self { gravity: default_gravity() }
     }
 }
 
@@ -185,6 +183,16 @@ pub enum SchemeName {
 pub enum LinearSolverName {
     Direct,
     Iterative,
+    Auto,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NewtonName {
+    /// Reuse the factored tangent while the residual falls fast.
+    Adaptive,
+    /// A fresh tangent at every iteration.
+    Full,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -213,6 +221,8 @@ pub struct SolverSpec {
     pub max_step_cuts: usize,
     #[serde(default = "default_linear")]
     pub linear_solver: LinearSolverName,
+    #[serde(default = "default_newton")]
+    pub newton: NewtonName,
     /// PPP factor: α = stabilization / G.
     #[serde(default = "default_stabilization")]
     pub stabilization: f64,
@@ -243,7 +253,10 @@ fn default_cuts() -> usize {
     5
 }
 fn default_linear() -> LinearSolverName {
-    LinearSolverName::Direct
+    LinearSolverName::Auto
+}
+fn default_newton() -> NewtonName {
+    NewtonName::Adaptive
 }
 fn default_stabilization() -> f64 {
     1.0
@@ -265,11 +278,7 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self {
-            every: None,
-            vtu: true,
-            checkpoint: true,
-        }
+        Self { every: None, vtu: true, checkpoint: true }
     }
 }
 

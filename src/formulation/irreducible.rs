@@ -5,19 +5,13 @@
 //! elastic with ν → ½ or plastic flow with zero dilatancy — the element locks volumetrically: a
 //! T3 mesh has too few deformation modes that keep every element's volume.
 
-use super::{
-    Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics,
-};
+use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics};
 use crate::material::ConstitutiveLaw;
 use crate::tensor::push;
 
 /// Add the residual (and tangent, if `tangent`) of one point; returns its trial state.
 #[inline]
-pub fn add_point(
-    p: &PointInput<'_>,
-    tangent: bool,
-    local: &mut Local,
-) -> Result<TrialPoint, Inverted> {
+pub fn add_point(p: &PointInput<'_>, tangent: bool, local: &mut Local<'_>) -> Result<TrialPoint, Inverted> {
     let kin = kinematics(p)?;
     let be_tr = push(&kin.f, &p.history.be);
     let r = if tangent {
@@ -28,11 +22,5 @@ pub fn add_point(
         p.law.update(&be_tr, p.history, None)
     };
     add_internal_force(local, 2, p.nn, p.volume0, &kin, &r.tau);
-    Ok(TrialPoint {
-        f_inc: kin.f,
-        history: r.history,
-        tau: r.tau,
-        mean: r.pi_law,
-        regime: r.regime as u8,
-    })
+    Ok(TrialPoint { f_inc: kin.f, response: r, mean: r.pi_law })
 }

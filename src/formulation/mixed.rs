@@ -46,9 +46,7 @@
 //!   K_ππ[a, b]   = Σ V₀ N_a N_b (∂π_law/∂π_h − 1) / K − S_ab
 //! ```
 
-use super::{
-    Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics,
-};
+use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics};
 use crate::grid::MAX_NODES;
 use crate::material::ConstitutiveLaw;
 use crate::tensor::push;
@@ -57,11 +55,7 @@ const NDN: usize = 3;
 
 /// Add the residual (and tangent) of one point; returns its trial state.
 #[inline]
-pub fn add_point(
-    p: &PointInput<'_>,
-    tangent: bool,
-    local: &mut Local,
-) -> Result<TrialPoint, Inverted> {
+pub fn add_point(p: &PointInput<'_>, tangent: bool, local: &mut Local<'_>) -> Result<TrialPoint, Inverted> {
     let kin = kinematics(p)?;
     let be_tr = push(&kin.f, &p.history.be);
     let nn = p.nn;
@@ -76,10 +70,7 @@ pub fn add_point(
         for a in 0..nn {
             let g = kin.grad[a];
             let dp = &t.dtau_dp;
-            let col_a = [
-                dp[(0, 0)] * g[0] + dp[(0, 1)] * g[1],
-                dp[(1, 0)] * g[0] + dp[(1, 1)] * g[1],
-            ];
+            let col_a = [dp[(0, 0)] * g[0] + dp[(0, 1)] * g[1], dp[(1, 0)] * g[0] + dp[(1, 1)] * g[1]];
             for b in 0..nn {
                 // K_uπ
                 for i in 0..2 {
@@ -92,8 +83,7 @@ pub fn add_point(
                     local.k[(a * NDN + 2) * nd + b * NDN + k] += v0 * n[a] * d / bulk;
                 }
                 // K_ππ
-                local.k[(a * NDN + 2) * nd + b * NDN + 2] +=
-                    v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
+                local.k[(a * NDN + 2) * nd + b * NDN + 2] += v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
             }
         }
         r
@@ -104,13 +94,7 @@ pub fn add_point(
     for a in 0..nn {
         local.r[a * NDN + 2] += v0 * n[a] * (r.pi_law - pi_h) / bulk;
     }
-    Ok(TrialPoint {
-        f_inc: kin.f,
-        history: r.history,
-        tau: r.tau,
-        mean: pi_h,
-        regime: r.regime as u8,
-    })
+    Ok(TrialPoint { f_inc: kin.f, response: r, mean: pi_h })
 }
 
 /// One point's share of the element's PPP term: its shape function values, weight w_p and
@@ -124,7 +108,7 @@ pub struct ProjectionPoint {
 
 /// Add the element's PPP stabilisation over its points (two passes: N̄, then S).
 pub fn add_stabilization(
-    local: &mut Local,
+    local: &mut Local<'_>,
     nn: usize,
     points: impl Iterator<Item = ProjectionPoint> + Clone,
     pi: &[f64; MAX_NODES],

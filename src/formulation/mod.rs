@@ -35,28 +35,18 @@ pub mod irreducible;
 pub mod mixed;
 
 use crate::grid::{MAX_NODES, Shape};
-use crate::material::History;
+use crate::material::{History, Response};
 use crate::tensor::{Mat3, plane};
 
 /// Largest element-local system: 4 nodes × (2 displacements + 1 pressure).
 pub const MAX_LOCAL: usize = MAX_NODES * 3;
 
-/// Element-local residual and tangent, row-major `k[a * ndof + b]`.
-#[derive(Clone, Copy)]
-pub struct Local {
+/// Element-local residual and tangent, row-major `k[a * ndof + b]`, written in place into the
+/// assembly buffers (`k` is empty when only the residual is assembled).
+pub struct Local<'a> {
     pub ndof: usize,
-    pub r: [f64; MAX_LOCAL],
-    pub k: [f64; MAX_LOCAL * MAX_LOCAL],
-}
-
-impl Local {
-    pub fn new(ndof: usize) -> Self {
-        Self {
-            ndof,
-            r: [0.0; MAX_LOCAL],
-            k: [0.0; MAX_LOCAL * MAX_LOCAL],
-        }
-    }
+    pub r: &'a mut [f64],
+    pub k: &'a mut [f64],
 }
 
 /// What a point contributes from: its shape functions, the nodal unknowns of its element, its
@@ -73,28 +63,22 @@ pub struct PointInput<'a> {
     pub law: &'a crate::material::Law,
 }
 
-/// The trial state of a point at the current iterate, committed after convergence.
+/// The trial state of a point at the current iterate, committed after convergence (the history
+/// is then formed by the law from f, bᵉ_n and the response, see [`crate::material::Response`]).
 #[derive(Clone, Copy, Debug)]
 pub struct TrialPoint {
     /// Incremental deformation gradient f.
     pub f_inc: Mat3,
-    pub history: History,
-    /// Kirchhoff stress.
-    pub tau: Mat3,
+    /// The stress update's response (Kirchhoff stress, π_law, Δγ, regime).
+    pub response: Response,
     /// Kirchhoff mean stress carried by the point (π_h in the mixed formulation, π_law otherwise).
     pub mean: f64,
-    pub regime: u8,
 }
 
 impl Default for TrialPoint {
     fn default() -> Self {
-        Self {
-            f_inc: Mat3::identity(),
-            history: History::virgin(),
-            tau: Mat3::zeros(),
-            mean: 0.0,
-            regime: 0,
-        }
+        let response = Response { tau: Mat3::zeros(), pi_law: 0.0, dgamma: 0.0, regime: crate::material::Regime::Elastic };
+        Self { f_inc: Mat3::identity(), response, mean: 0.0 }
     }
 }
 
@@ -127,18 +111,12 @@ pub fn kinematics(p: &PointInput<'_>) -> Result<Kinematics, Inverted> {
     if !(det > 0.0) {
         return Err(Inverted { det });
     }
-    let inv = [
-        [f2[1][1] / det, -f2[0][1] / det],
-        [-f2[1][0] / det, f2[0][0] / det],
-    ];
+    let inv = [[f2[1][1] / det, -f2[0][1] / det], [-f2[1][0] / det, f2[0][0] / det]];
     let mut grad = [[0.0; 2]; MAX_NODES];
     for a in 0..p.nn {
         let g = p.shape.grad[a];
         // (f⁻ᵀ g)_j = Σ_m inv[m][j] g_m
-        grad[a] = [
-            inv[0][0] * g[0] + inv[1][0] * g[1],
-            inv[0][1] * g[0] + inv[1][1] * g[1],
-        ];
+        grad[a] = [inv[0][0] * g[0] + inv[1][0] * g[1], inv[0][1] * g[0] + inv[1][1] * g[1]];
     }
     Ok(Kinematics { f: plane(f2), grad })
 }
@@ -146,7 +124,7 @@ pub fn kinematics(p: &PointInput<'_>) -> Result<Kinematics, Inverted> {
 /// Add the displacement-displacement block of one point into `local` (node stride `ndn`).
 #[inline]
 pub fn add_displacement_block(
-    local: &mut Local,
+    local: &mut Local<'_>,
     ndn: usize,
     nn: usize,
     v0: f64,
@@ -162,20 +140,14 @@ pub fn add_displacement_block(
         for k in 0..2 {
             for l in 0..2 {
                 let d = &dtau.d[k][l];
-                w[a][k][l] = [
-                    d[(0, 0)] * g[0] + d[(0, 1)] * g[1],
-                    d[(1, 0)] * g[0] + d[(1, 1)] * g[1],
-                ];
+                w[a][k][l] = [d[(0, 0)] * g[0] + d[(0, 1)] * g[1], d[(1, 0)] * g[0] + d[(1, 1)] * g[1]];
             }
         }
     }
     for b in 0..nn {
         let gb = kin.grad[b];
         // τ ∇_x N_b (in-plane)
-        let tg = [
-            tau[(0, 0)] * gb[0] + tau[(0, 1)] * gb[1],
-            tau[(1, 0)] * gb[0] + tau[(1, 1)] * gb[1],
-        ];
+        let tg = [tau[(0, 0)] * gb[0] + tau[(0, 1)] * gb[1], tau[(1, 0)] * gb[0] + tau[(1, 1)] * gb[1]];
         for a in 0..nn {
             let ga = kin.grad[a];
             for i in 0..2 {
@@ -191,14 +163,7 @@ pub fn add_displacement_block(
 
 /// Add the internal force of one point.
 #[inline]
-pub fn add_internal_force(
-    local: &mut Local,
-    ndn: usize,
-    nn: usize,
-    v0: f64,
-    kin: &Kinematics,
-    tau: &Mat3,
-) {
+pub fn add_internal_force(local: &mut Local<'_>, ndn: usize, nn: usize, v0: f64, kin: &Kinematics, tau: &Mat3) {
     for a in 0..nn {
         let g = kin.grad[a];
         local.r[a * ndn] += v0 * (tau[(0, 0)] * g[0] + tau[(0, 1)] * g[1]);

@@ -54,15 +54,9 @@ pub struct TriGeometry {
 
 impl TriGeometry {
     pub fn new(p: [[f64; 2]; 3]) -> Self {
-        let j = [
-            [p[1][0] - p[0][0], p[2][0] - p[0][0]],
-            [p[1][1] - p[0][1], p[2][1] - p[0][1]],
-        ];
+        let j = [[p[1][0] - p[0][0], p[2][0] - p[0][0]], [p[1][1] - p[0][1], p[2][1] - p[0][1]]];
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        let inv = [
-            [j[1][1] / det, -j[0][1] / det],
-            [-j[1][0] / det, j[0][0] / det],
-        ];
+        let inv = [[j[1][1] / det, -j[0][1] / det], [-j[1][0] / det, j[0][0] / det]];
         Self { origin: p[0], inv }
     }
 
@@ -80,10 +74,7 @@ impl TriGeometry {
         let l = self.barycentric(x);
         let g1 = self.inv[0];
         let g2 = self.inv[1];
-        Shape {
-            n: [l[0], l[1], l[2], 0.0],
-            grad: [[-g1[0] - g2[0], -g1[1] - g2[1]], g1, g2, [0.0, 0.0]],
-        }
+        Shape { n: [l[0], l[1], l[2], 0.0], grad: [[-g1[0] - g2[0], -g1[1] - g2[1]], g1, g2, [0.0, 0.0]] }
     }
 
     #[inline]
@@ -102,10 +93,7 @@ pub fn quad_reference(xi: [f64; 2]) -> ([f64; 4], [[f64; 2]; 4]) {
     for a in 0..4 {
         let (xa, ya) = (QUAD_XI[a][0], QUAD_XI[a][1]);
         n[a] = 0.25 * (1.0 + xa * xi[0]) * (1.0 + ya * xi[1]);
-        d[a] = [
-            0.25 * xa * (1.0 + ya * xi[1]),
-            0.25 * ya * (1.0 + xa * xi[0]),
-        ];
+        d[a] = [0.25 * xa * (1.0 + ya * xi[1]), 0.25 * ya * (1.0 + xa * xi[0])];
     }
     (n, d)
 }
@@ -136,10 +124,7 @@ pub fn quad_natural(p: &[[f64; 2]; 4], x: [f64; 2]) -> Option<[f64; 2]> {
         }
         let j = quad_jacobian(p, &d);
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        let dxi = [
-            (j[1][1] * r[0] - j[0][1] * r[1]) / det,
-            (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
-        ];
+        let dxi = [(j[1][1] * r[0] - j[0][1] * r[1]) / det, (-j[1][0] * r[0] + j[0][0] * r[1]) / det];
         xi[0] -= dxi[0];
         xi[1] -= dxi[1];
         // Natural coordinates are O(1): 1e-12 is round-off for any element size.
@@ -156,16 +141,10 @@ pub fn quad_shape(p: &[[f64; 2]; 4], xi: [f64; 2]) -> Shape {
     let j = quad_jacobian(p, &d);
     let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
     // ∇N = J⁻ᵀ ∇_ξ N
-    let inv = [
-        [j[1][1] / det, -j[0][1] / det],
-        [-j[1][0] / det, j[0][0] / det],
-    ];
+    let inv = [[j[1][1] / det, -j[0][1] / det], [-j[1][0] / det, j[0][0] / det]];
     let mut grad = [[0.0; 2]; 4];
     for a in 0..4 {
-        grad[a] = [
-            inv[0][0] * d[a][0] + inv[1][0] * d[a][1],
-            inv[0][1] * d[a][0] + inv[1][1] * d[a][1],
-        ];
+        grad[a] = [inv[0][0] * d[a][0] + inv[1][0] * d[a][1], inv[0][1] * d[a][0] + inv[1][1] * d[a][1]];
     }
     Shape { n, grad }
 }
@@ -179,10 +158,7 @@ pub fn quad_inside(xi: [f64; 2]) -> bool {
 /// Area of a polygon given counter-clockwise (shoelace formula).
 pub fn polygon_area(p: &[[f64; 2]]) -> f64 {
     let n = p.len();
-    (0..n)
-        .map(|i| p[i][0] * p[(i + 1) % n][1] - p[(i + 1) % n][0] * p[i][1])
-        .sum::<f64>()
-        * 0.5
+    (0..n).map(|i| p[i][0] * p[(i + 1) % n][1] - p[(i + 1) % n][0] * p[i][1]).sum::<f64>() * 0.5
 }
 
 #[cfg(test)]
@@ -224,8 +200,6 @@ mod tests {
 
     #[test]
     fn shoelace_area() {
-        assert!(
-            (polygon_area(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]) - 2.0).abs() < 1e-15
-        );
+        assert!((polygon_area(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]) - 2.0).abs() < 1e-15);
     }
 }

@@ -42,9 +42,7 @@ impl Locator {
                     b[k] = b[k].max(p[k]);
                 }
             }
-            let cell = |v: f64, k: usize, n: usize| {
-                (((v - lo[k]) / size[k]).floor().max(0.0) as usize).min(n - 1)
-            };
+            let cell = |v: f64, k: usize, n: usize| (((v - lo[k]) / size[k]).floor().max(0.0) as usize).min(n - 1);
             for j in cell(a[1], 1, ny)..=cell(b[1], 1, ny) {
                 for i in cell(a[0], 0, nx)..=cell(b[0], 0, nx) {
                     lists[j * nx + i].push(e as u32);
@@ -58,14 +56,7 @@ impl Locator {
             items.extend(l);
             start.push(items.len() as u32);
         }
-        Locator::Bins(Bins {
-            origin: lo,
-            size,
-            nx,
-            ny,
-            start,
-            items,
-        })
+        Locator::Bins(Bins { origin: lo, size, nx, ny, start, items })
     }
 
     #[inline]
@@ -80,16 +71,13 @@ impl Locator {
                 let fx = (x[0] - b.origin[0]) / b.size[0];
                 let fy = (x[1] - b.origin[1]) / b.size[1];
                 let tol = 1e-9;
-                if !(fx >= -tol && fy >= -tol && fx <= b.nx as f64 + tol && fy <= b.ny as f64 + tol)
-                {
+                if !(fx >= -tol && fy >= -tol && fx <= b.nx as f64 + tol && fy <= b.ny as f64 + tol) {
                     return None;
                 }
                 let i = (fx.max(0.0) as usize).min(b.nx - 1);
                 let j = (fy.max(0.0) as usize).min(b.ny - 1);
                 let k = j * b.nx + i;
-                b.items[b.start[k] as usize..b.start[k + 1] as usize]
-                    .iter()
-                    .find_map(|&e| mesh.shape_in(e as usize, x).map(|s| (e, s)))
+                b.items[b.start[k] as usize..b.start[k + 1] as usize].iter().find_map(|&e| mesh.shape_in(e as usize, x).map(|s| (e, s)))
             }
         }
     }
@@ -103,35 +91,16 @@ mod tests {
     #[test]
     fn bins_agree_with_the_structured_index() {
         for kind in [ElementKind::Tri3, ElementKind::Quad4] {
-            let g = StructuredGrid {
-                origin: [0.0, 0.0],
-                cell: [0.1, 0.1],
-                nx: 13,
-                ny: 7,
-                kind,
-                diagonal: Diagonal::Alternate,
-            };
+            let g = StructuredGrid { origin: [0.0, 0.0], cell: [0.1, 0.1], nx: 13, ny: 7, kind, diagonal: Diagonal::Alternate };
             let s = g.build();
-            let u = Mesh::from_elements(
-                kind,
-                s.nodes.clone(),
-                s.connectivity().to_vec(),
-                s.sides.clone(),
-            );
+            let u = Mesh::from_elements(kind, s.nodes.clone(), s.connectivity().to_vec(), s.sides.clone());
             for k in 0..500 {
-                let x = [
-                    1.3 * ((k * 37) % 499) as f64 / 498.0,
-                    0.7 * ((k * 91) % 499) as f64 / 498.0,
-                ];
+                let x = [1.3 * ((k * 37) % 499) as f64 / 498.0, 0.7 * ((k * 91) % 499) as f64 / 498.0];
                 let (_, a) = s.locate(x).unwrap();
                 let (eu, b) = u.locate(x).unwrap();
                 // Points on shared edges may land in either neighbour; the interpolant agrees.
                 let interp = |m: &Mesh, e: u32, sh: &Shape| -> f64 {
-                    m.element(e as usize)
-                        .iter()
-                        .enumerate()
-                        .map(|(i, &n)| sh.n[i] * m.nodes[n as usize][1])
-                        .sum()
+                    m.element(e as usize).iter().enumerate().map(|(i, &n)| sh.n[i] * m.nodes[n as usize][1]).sum()
                 };
                 let (es, _) = s.locate(x).unwrap();
                 assert!((interp(&s, es, &a) - interp(&u, eu, &b)).abs() < 1e-12);

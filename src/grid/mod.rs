@@ -38,21 +38,8 @@ pub struct Mesh {
 impl Mesh {
     /// A mesh from explicit nodes and connectivity (counter-clockwise elements); point location by
     /// bins.
-    pub fn from_elements(
-        kind: ElementKind,
-        nodes: Vec<[f64; 2]>,
-        conn: Vec<u32>,
-        sides: Vec<Side>,
-    ) -> Self {
-        let mut m = Self {
-            kind,
-            nodes,
-            conn,
-            sides,
-            tri: Vec::new(),
-            locator: Locator::None,
-            structured: None,
-        };
+    pub fn from_elements(kind: ElementKind, nodes: Vec<[f64; 2]>, conn: Vec<u32>, sides: Vec<Side>) -> Self {
+        let mut m = Self { kind, nodes, conn, sides, tri: Vec::new(), locator: Locator::None, structured: None };
         m.precompute();
         m.locator = Locator::bins(&m);
         m
@@ -60,9 +47,7 @@ impl Mesh {
 
     fn precompute(&mut self) {
         if self.kind == ElementKind::Tri3 {
-            self.tri = (0..self.n_elements())
-                .map(|e| TriGeometry::new(self.coords3(e)))
-                .collect();
+            self.tri = (0..self.n_elements()).map(|e| TriGeometry::new(self.coords3(e))).collect();
         }
     }
 
@@ -87,11 +72,7 @@ impl Mesh {
 
     fn coords3(&self, e: usize) -> [[f64; 2]; 3] {
         let n = self.element(e);
-        [
-            self.nodes[n[0] as usize],
-            self.nodes[n[1] as usize],
-            self.nodes[n[2] as usize],
-        ]
+        [self.nodes[n[0] as usize], self.nodes[n[1] as usize], self.nodes[n[2] as usize]]
     }
 
     fn coords4(&self, e: usize) -> [[f64; 2]; 4] {
@@ -101,10 +82,7 @@ impl Mesh {
 
     /// Corner coordinates of element e.
     pub fn element_coords(&self, e: usize) -> Vec<[f64; 2]> {
-        self.element(e)
-            .iter()
-            .map(|&n| self.nodes[n as usize])
-            .collect()
+        self.element(e).iter().map(|&n| self.nodes[n as usize]).collect()
     }
 
     /// Shape functions of element e at x, if x lies in it.
@@ -154,12 +132,6 @@ impl Mesh {
     /// A characteristic element size: √(mean element area).
     pub fn characteristic_size(&self) -> f64 {
         let total: f64 = (0..self.n_elements()).map(|e| self.element_area(e)).sum();
-        (total / self.n_elements() as f64
-            * if self.kind == ElementKind::Tri3 {
-                2.0
-            } else {
-                1.0
-            })
-        .sqrt()
+        (total / self.n_elements() as f64 * if self.kind == ElementKind::Tri3 { 2.0 } else { 1.0 }).sqrt()
     }
 }

@@ -51,66 +51,29 @@ impl StructuredGrid {
         let mut nodes = Vec::with_capacity((self.nx + 1) * (self.ny + 1));
         for j in 0..=self.ny {
             for i in 0..=self.nx {
-                nodes.push([
-                    self.origin[0] + i as f64 * self.cell[0],
-                    self.origin[1] + j as f64 * self.cell[1],
-                ]);
+                nodes.push([self.origin[0] + i as f64 * self.cell[0], self.origin[1] + j as f64 * self.cell[1]]);
             }
         }
         let mut conn = Vec::new();
         for j in 0..self.ny {
             for i in 0..self.nx {
-                let (n00, n10, n11, n01) = (
-                    self.node(i, j),
-                    self.node(i + 1, j),
-                    self.node(i + 1, j + 1),
-                    self.node(i, j + 1),
-                );
+                let (n00, n10, n11, n01) = (self.node(i, j), self.node(i + 1, j), self.node(i + 1, j + 1), self.node(i, j + 1));
                 match self.kind {
                     ElementKind::Quad4 => conn.extend([n00, n10, n11, n01]),
-                    ElementKind::Tri3 if self.diagonal.is_right(i, j) => {
-                        conn.extend([n00, n10, n11, n00, n11, n01])
-                    }
+                    ElementKind::Tri3 if self.diagonal.is_right(i, j) => conn.extend([n00, n10, n11, n00, n11, n01]),
                     ElementKind::Tri3 => conn.extend([n00, n10, n01, n10, n11, n01]),
                 }
             }
         }
-        let side = |name: &str, normal: [f64; 2], nodes: Vec<u32>| Side {
-            name: name.into(),
-            nodes,
-            normal,
-        };
+        let side = |name: &str, normal: [f64; 2], nodes: Vec<u32>| Side { name: name.into(), nodes, normal };
         let sides = vec![
-            side(
-                "left",
-                [-1.0, 0.0],
-                (0..=self.ny).map(|j| self.node(0, j)).collect(),
-            ),
-            side(
-                "right",
-                [1.0, 0.0],
-                (0..=self.ny).map(|j| self.node(self.nx, j)).collect(),
-            ),
-            side(
-                "bottom",
-                [0.0, -1.0],
-                (0..=self.nx).map(|i| self.node(i, 0)).collect(),
-            ),
-            side(
-                "top",
-                [0.0, 1.0],
-                (0..=self.nx).map(|i| self.node(i, self.ny)).collect(),
-            ),
+            side("left", [-1.0, 0.0], (0..=self.ny).map(|j| self.node(0, j)).collect()),
+            side("right", [1.0, 0.0], (0..=self.ny).map(|j| self.node(self.nx, j)).collect()),
+            side("bottom", [0.0, -1.0], (0..=self.nx).map(|i| self.node(i, 0)).collect()),
+            side("top", [0.0, 1.0], (0..=self.nx).map(|i| self.node(i, self.ny)).collect()),
         ];
-        let mut m = Mesh {
-            kind: self.kind,
-            nodes,
-            conn,
-            sides,
-            tri: Vec::new(),
-            locator: Locator::Structured(self),
-            structured: Some(self),
-        };
+        let mut m =
+            Mesh { kind: self.kind, nodes, conn, sides, tri: Vec::new(), locator: Locator::Structured(self), structured: Some(self) };
         m.precompute();
         m
     }
@@ -121,13 +84,7 @@ impl StructuredGrid {
         let fx = (x[0] - self.origin[0]) / self.cell[0];
         let fy = (x[1] - self.origin[1]) / self.cell[1];
         let tol = 1e-9;
-        if fx < -tol
-            || fy < -tol
-            || fx > self.nx as f64 + tol
-            || fy > self.ny as f64 + tol
-            || !fx.is_finite()
-            || !fy.is_finite()
-        {
+        if fx < -tol || fy < -tol || fx > self.nx as f64 + tol || fy > self.ny as f64 + tol || !fx.is_finite() || !fy.is_finite() {
             return None;
         }
         let i = (fx.floor().max(0.0) as usize).min(self.nx - 1);
@@ -137,11 +94,7 @@ impl StructuredGrid {
             ElementKind::Quad4 => c,
             ElementKind::Tri3 => {
                 let (xi, eta) = (fx - i as f64, fy - j as f64);
-                let upper = if self.diagonal.is_right(i, j) {
-                    eta > xi
-                } else {
-                    xi + eta > 1.0
-                };
+                let upper = if self.diagonal.is_right(i, j) { eta > xi } else { xi + eta > 1.0 };
                 2 * c + upper as usize
             }
         })
@@ -156,39 +109,21 @@ mod tests {
     fn every_point_is_found_in_its_element() {
         for kind in [ElementKind::Tri3, ElementKind::Quad4] {
             for diagonal in [Diagonal::Right, Diagonal::Left, Diagonal::Alternate] {
-                let g = StructuredGrid {
-                    origin: [-1.0, 0.5],
-                    cell: [0.25, 0.2],
-                    nx: 8,
-                    ny: 5,
-                    kind,
-                    diagonal,
-                };
+                let g = StructuredGrid { origin: [-1.0, 0.5], cell: [0.25, 0.2], nx: 8, ny: 5, kind, diagonal };
                 let m = g.build();
                 let total: f64 = (0..m.n_elements()).map(|e| m.element_area(e)).sum();
                 assert!((total - 2.0 * 1.0).abs() < 1e-12, "area {total}");
                 for k in 0..997 {
-                    let x = [
-                        -1.0 + 2.0 * ((k * 37) % 997) as f64 / 996.0,
-                        0.5 + ((k * 91) % 997) as f64 / 996.0,
-                    ];
+                    let x = [-1.0 + 2.0 * ((k * 37) % 997) as f64 / 996.0, 0.5 + ((k * 91) % 997) as f64 / 996.0];
                     let (e, s) = m.locate(x).expect("inside");
                     // The structured index agrees with a brute-force search.
                     assert!(m.shape_in(e as usize, x).is_some());
-                    let xr: f64 = m
-                        .element(e as usize)
-                        .iter()
-                        .enumerate()
-                        .map(|(a, &n)| s.n[a] * m.nodes[n as usize][0])
-                        .sum();
+                    let xr: f64 = m.element(e as usize).iter().enumerate().map(|(a, &n)| s.n[a] * m.nodes[n as usize][0]).sum();
                     assert!((xr - x[0]).abs() < 1e-12);
                 }
                 assert!(m.locate([1.01, 1.0]).is_none());
                 assert!(m.locate([0.0, 0.49]).is_none());
-                assert!(
-                    m.locate([1.0, 1.5]).is_some(),
-                    "the far corner belongs to the grid"
-                );
+                assert!(m.locate([1.0, 1.5]).is_some(), "the far corner belongs to the grid");
             }
         }
     }

@@ -34,11 +34,7 @@ impl DofMap {
                 next += 1;
             }
         }
-        Self {
-            ndn,
-            dof,
-            n_free: next as usize,
-        }
+        Self { ndn, dof, n_free: next as usize }
     }
 
     #[inline]

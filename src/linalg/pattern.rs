@@ -39,11 +39,7 @@ impl Pattern {
     }
 
     /// Build the pattern and scatter maps for `elements` (each a list of node ids).
-    pub fn build<'a>(
-        elements: impl Iterator<Item = &'a [u32]> + Clone,
-        nn: usize,
-        dofs: &DofMap,
-    ) -> (Pattern, Scatter) {
+    pub fn build<'a>(elements: impl Iterator<Item = &'a [u32]> + Clone, nn: usize, dofs: &DofMap) -> (Pattern, Scatter) {
         let ndn = dofs.ndn;
         let ndof_e = nn * ndn;
         let mut rdof = Vec::new();
@@ -94,16 +90,7 @@ impl Pattern {
             }
         }
         let generation = GENERATION.fetch_add(1, Ordering::Relaxed);
-        (
-            Pattern {
-                n,
-                col_ptr,
-                row_idx,
-                diag,
-                generation,
-            },
-            Scatter { ndof_e, rdof, kpos },
-        )
+        (Pattern { n, col_ptr, row_idx, diag, generation }, Scatter { ndof_e, rdof, kpos })
     }
 }
 
@@ -115,19 +102,12 @@ mod tests {
     fn two_triangles_share_an_edge() {
         // Nodes 0..4, triangles (0,1,2) and (1,3,2); node 0 fixed in x.
         let conn: [&[u32]; 2] = [&[0, 1, 2], &[1, 3, 2]];
-        let dofs = DofMap::new(
-            2,
-            &[true; 4],
-            &[[true, false], [false; 2], [false; 2], [false; 2]],
-        );
+        let dofs = DofMap::new(2, &[true; 4], &[[true, false], [false; 2], [false; 2], [false; 2]]);
         assert_eq!(dofs.n_free, 7);
         let (p, s) = Pattern::build(conn.iter().copied(), 3, &dofs);
         // Nodes 0 and 3 are not coupled; every other pair is: 7² − 2·(1·2) = 45 entries.
         assert_eq!(p.nnz(), 45);
-        assert_eq!(
-            s.kpos.iter().filter(|&&k| k != NONE).count(),
-            2 * 6 * 6 - 11
-        );
+        assert_eq!(s.kpos.iter().filter(|&&k| k != NONE).count(), 2 * 6 * 6 - 11);
         for j in 0..p.n {
             assert_eq!(p.row_idx[p.diag[j]], j);
         }

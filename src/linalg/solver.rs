@@ -1,4 +1,6 @@
-//! Linear solvers for the Newton correction K δ = −r, behind one small trait.
+//! Linear solvers for the Newton correction K δ = −r, behind one small trait that separates
+//! taking a matrix (`factor`: numeric factorisation, or preconditioner set-up) from solving with
+//! it (`solve`), so Newton can reuse a factorisation over several iterations.
 //!
 //! - [`Direct`]: faer's sparse Cholesky (LLᵀ) for symmetric systems, falling back to sparse LU
 //!   when the matrix is not positive definite, and LU for unsymmetric ones (non-associative
@@ -8,7 +10,10 @@
 //!   mixed system).
 //! - [`Iterative`]: faer's matrix-free conjugate gradient (symmetric) or BiCGSTAB (unsymmetric),
 //!   preconditioned by point Jacobi. At small Δt the tangent is dominated by the lumped inertia
-//!   M/(β Δt²) and converges in few iterations; at large Δt the direct solver wins.
+//!   M/(β Δt²) and converges in a few iterations.
+//! - [`Auto`] (the default): Krylov first, with a capped iteration count; if that fails, the
+//!   direct solver takes over for the next factorisations. Small steps get the cheap solve,
+//!   large steps the robust one, without a setting to tune.
 //!
 //! Factorisations run on one thread (`Par::Seq`): the systems of a step are small, and this keeps
 //! every result bit-for-bit independent of the thread count.
@@ -22,18 +27,20 @@ use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, MatRef, Side};
 use faer_precond::JacobiPrecond;
+use std::sync::Arc;
 
 /// Which solver a case asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LinearSolverKind {
     Direct,
     Iterative,
+    Auto,
 }
 
 /// A square sparse matrix over a [`Pattern`].
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct SystemMatrix<'a> {
-    pub pattern: &'a Pattern,
+    pub pattern: &'a Arc<Pattern>,
     pub values: &'a [f64],
     /// Whether the matrix is known to be symmetric.
     pub symmetric: bool,
@@ -78,22 +85,18 @@ pub struct SolveStats {
 pub enum SolveError {
     #[error("the tangent matrix is singular ({0})")]
     Singular(String),
-    #[error(
-        "the Krylov solver did not converge in {iterations} iterations (relative residual {residual:.3e})"
-    )]
+    #[error("the Krylov solver did not converge in {iterations} iterations (relative residual {residual:.3e})")]
     NoConvergence { iterations: usize, residual: f64 },
     #[error("the linear solve produced non-finite values")]
     NonFinite,
 }
 
 pub trait LinearSolver: Send {
-    /// Solve A x = b.
-    fn solve(
-        &mut self,
-        a: SystemMatrix<'_>,
-        b: &[f64],
-        x: &mut [f64],
-    ) -> Result<SolveStats, SolveError>;
+    /// Take `a` as the matrix of the following solves. Returns whether a symbolic analysis was
+    /// computed (the pattern changed).
+    fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError>;
+    /// Solve A x = b with the last factored matrix.
+    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError>;
     fn name(&self) -> &'static str;
 }
 
@@ -101,11 +104,33 @@ pub fn make_solver(kind: LinearSolverKind) -> Box<dyn LinearSolver> {
     match kind {
         LinearSolverKind::Direct => Box::new(Direct::default()),
         LinearSolverKind::Iterative => Box::new(Iterative::default()),
+        LinearSolverKind::Auto => Box::new(Auto::default()),
     }
 }
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// A matrix kept by a solver between `factor` and `solve`.
+#[derive(Default)]
+struct Stored {
+    pattern: Option<Arc<Pattern>>,
+    values: Vec<f64>,
+    symmetric: bool,
+}
+
+impl Stored {
+    fn keep(&mut self, a: &SystemMatrix<'_>) {
+        self.pattern = Some(a.pattern.clone());
+        self.values.clear();
+        self.values.extend_from_slice(a.values);
+        self.symmetric = a.symmetric;
+    }
+
+    fn matrix(&self) -> Option<SystemMatrix<'_>> {
+        self.pattern.as_ref().map(|p| SystemMatrix { pattern: p, values: &self.values, symmetric: self.symmetric })
+    }
 }
 
 fn relative_residual(a: &SystemMatrix<'_>, b: &[f64], x: &[f64], r: &mut Vec<f64>) -> f64 {
@@ -122,6 +147,8 @@ pub struct Direct {
     lu: Option<(u64, SymbolicLu<usize>)>,
     /// Pattern generation whose matrix was found not positive definite.
     not_spd: Option<u64>,
+    factor: Option<(Factor, &'static str)>,
+    stored: Stored,
     scratch: Vec<f64>,
 }
 
@@ -141,46 +168,42 @@ impl Factor {
     }
 }
 
-impl Direct {
-    fn factor(&mut self, a: &SystemMatrix<'_>) -> Result<(Factor, bool, &'static str), SolveError> {
+impl LinearSolver for Direct {
+    fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
+        faer::set_global_parallelism(Par::Seq);
         let generation = a.pattern.generation;
         let mat = a.faer();
         let mut analysed = false;
+        self.factor = None;
         if a.symmetric && self.not_spd != Some(generation) {
             if self.llt.as_ref().map(|(g, _)| *g) != Some(generation) {
-                let s = SymbolicLlt::try_new(mat.symbolic(), Side::Lower)
-                    .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+                let s = SymbolicLlt::try_new(mat.symbolic(), Side::Lower).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
                 self.llt = Some((generation, s));
                 analysed = true;
             }
             let sym = self.llt.as_ref().unwrap().1.clone();
             match Llt::try_new_with_symbolic(sym, mat, Side::Lower) {
-                Ok(f) => return Ok((Factor::Llt(f), analysed, "cholesky")),
+                Ok(f) => self.factor = Some((Factor::Llt(f), "cholesky")),
                 Err(_) => self.not_spd = Some(generation),
             }
         }
-        if self.lu.as_ref().map(|(g, _)| *g) != Some(generation) {
-            let s = SymbolicLu::try_new(mat.symbolic())
-                .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
-            self.lu = Some((generation, s));
-            analysed = true;
+        if self.factor.is_none() {
+            if self.lu.as_ref().map(|(g, _)| *g) != Some(generation) {
+                let s = SymbolicLu::try_new(mat.symbolic()).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+                self.lu = Some((generation, s));
+                analysed = true;
+            }
+            let sym = self.lu.as_ref().unwrap().1.clone();
+            let f = Lu::try_new_with_symbolic(sym, mat).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+            self.factor = Some((Factor::Lu(f), "lu"));
         }
-        let sym = self.lu.as_ref().unwrap().1.clone();
-        let f = Lu::try_new_with_symbolic(sym, mat)
-            .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
-        Ok((Factor::Lu(f), analysed, "lu"))
+        self.stored.keep(&a);
+        Ok(analysed)
     }
-}
 
-impl LinearSolver for Direct {
-    fn solve(
-        &mut self,
-        a: SystemMatrix<'_>,
-        b: &[f64],
-        x: &mut [f64],
-    ) -> Result<SolveStats, SolveError> {
-        faer::set_global_parallelism(Par::Seq);
-        let (factor, analysed, method) = self.factor(&a)?;
+    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+        let (factor, method) = self.factor.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
+        let a = self.stored.matrix().unwrap();
         x.copy_from_slice(b);
         factor.solve_in_place(x);
         let mut scratch = std::mem::take(&mut self.scratch);
@@ -197,12 +220,7 @@ impl LinearSolver for Direct {
         if !x.iter().all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite);
         }
-        Ok(SolveStats {
-            method,
-            iterations: steps,
-            analysed,
-            relative_residual: rel,
-        })
+        Ok(SolveStats { method, iterations: steps, analysed: false, relative_residual: rel })
     }
 
     fn name(&self) -> &'static str {
@@ -214,29 +232,30 @@ impl LinearSolver for Direct {
 pub struct Iterative {
     pub rel_tol: f64,
     pub max_iters: usize,
+    stored: Stored,
+    precond: Option<JacobiPrecond<f64>>,
 }
 
 impl Default for Iterative {
     fn default() -> Self {
-        Self {
-            rel_tol: 1e-10,
-            max_iters: 5000,
-        }
+        Self { rel_tol: 1e-10, max_iters: 5000, stored: Stored::default(), precond: None }
     }
 }
 
 impl LinearSolver for Iterative {
-    fn solve(
-        &mut self,
-        a: SystemMatrix<'_>,
-        b: &[f64],
-        x: &mut [f64],
-    ) -> Result<SolveStats, SolveError> {
+    fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
+        self.precond = Some(JacobiPrecond::try_from_diagonal(&a.diagonal()).map_err(|e| SolveError::Singular(format!("{e:?}")))?);
+        self.stored.keep(&a);
+        Ok(false)
+    }
+
+    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+        let a = self.stored.matrix().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
+        let precond = self.precond.as_ref().unwrap();
         let n = b.len();
         let mat = a.faer();
-        let diag = a.diagonal();
-        let precond = JacobiPrecond::try_from_diagonal(&diag)
-            .map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+        // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
+        // uninitialised, so the zero guess is passed as `MaybeNonZero`.)
         x.iter_mut().for_each(|v| *v = 0.0);
         let out = MatMut::from_column_major_slice_mut(x, n, 1);
         let rhs = MatRef::from_column_major_slice(b, n, 1);
@@ -250,23 +269,11 @@ impl LinearSolver for Iterative {
                 max_iters: self.max_iters,
                 ..Default::default()
             };
-            let mut buf = MemBuffer::new(conjugate_gradient_scratch(&precond, mat, 1, par));
-            match conjugate_gradient(
-                out,
-                &precond,
-                mat,
-                rhs,
-                params,
-                |_| {},
-                par,
-                MemStack::new(&mut buf),
-            ) {
+            let mut buf = MemBuffer::new(conjugate_gradient_scratch(precond, mat, 1, par));
+            match conjugate_gradient(out, precond, mat, rhs, params, |_| {}, par, MemStack::new(&mut buf)) {
                 Ok(info) => (info.iter_count, "cg+jacobi"),
                 Err(CgError::NoConvergence { rel_residual, .. }) => {
-                    return Err(SolveError::NoConvergence {
-                        iterations: self.max_iters,
-                        residual: rel_residual,
-                    });
+                    return Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual });
                 }
                 Err(e) => return Err(SolveError::Singular(format!("{e:?}"))),
             }
@@ -280,24 +287,11 @@ impl LinearSolver for Iterative {
                 ..Default::default()
             };
             let ident = IdentityPrecond { dim: n };
-            let mut buf = MemBuffer::new(bicgstab_scratch(&ident, &precond, mat, 1, par));
-            match bicgstab(
-                out,
-                &ident,
-                &precond,
-                mat,
-                rhs,
-                params,
-                |_| {},
-                par,
-                MemStack::new(&mut buf),
-            ) {
+            let mut buf = MemBuffer::new(bicgstab_scratch(&ident, precond, mat, 1, par));
+            match bicgstab(out, &ident, precond, mat, rhs, params, |_| {}, par, MemStack::new(&mut buf)) {
                 Ok(info) => (info.iter_count, "bicgstab+jacobi"),
                 Err(BicgError::NoConvergence { rel_residual, .. }) => {
-                    return Err(SolveError::NoConvergence {
-                        iterations: self.max_iters,
-                        residual: rel_residual,
-                    });
+                    return Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual });
                 }
             }
         };
@@ -306,16 +300,71 @@ impl LinearSolver for Iterative {
         }
         let mut r = Vec::new();
         let rel = relative_residual(&a, b, x, &mut r);
-        Ok(SolveStats {
-            method,
-            iterations,
-            analysed: false,
-            relative_residual: rel,
-        })
+        Ok(SolveStats { method, iterations, analysed: false, relative_residual: rel })
     }
 
     fn name(&self) -> &'static str {
         "iterative"
+    }
+}
+
+/// Krylov first (at most `krylov_cap` iterations), the direct solver when that fails — and then
+/// for the next `direct_for` factorisations before trying Krylov again.
+pub struct Auto {
+    iterative: Iterative,
+    direct: Direct,
+    direct_left: usize,
+    direct_ready: bool,
+    pub krylov_cap: usize,
+    pub direct_for: usize,
+}
+
+impl Default for Auto {
+    fn default() -> Self {
+        Self {
+            iterative: Iterative { max_iters: 150, ..Default::default() },
+            direct: Direct::default(),
+            direct_left: 0,
+            direct_ready: false,
+            krylov_cap: 150,
+            direct_for: 25,
+        }
+    }
+}
+
+impl LinearSolver for Auto {
+    fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
+        self.direct_ready = false;
+        if self.direct_left > 0 {
+            self.direct_left -= 1;
+            self.direct_ready = true;
+            return self.direct.factor(a);
+        }
+        self.iterative.max_iters = self.krylov_cap;
+        self.iterative.factor(a)
+    }
+
+    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+        if self.direct_ready {
+            return self.direct.solve(b, x);
+        }
+        match self.iterative.solve(b, x) {
+            Ok(s) => Ok(s),
+            Err(SolveError::NoConvergence { .. }) | Err(SolveError::Singular(_)) => {
+                let a = self.iterative.stored.matrix().unwrap();
+                self.direct.factor(a)?;
+                self.direct_ready = true;
+                self.direct_left = self.direct_for;
+                let mut s = self.direct.solve(b, x)?;
+                s.iterations += self.krylov_cap;
+                Ok(s)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    fn name(&self) -> &'static str {
+        "auto"
     }
 }
 
@@ -350,21 +399,15 @@ mod tests {
 
     fn check(solver: &mut dyn LinearSolver, symmetric: bool, skew: f64) {
         let (p, v) = chain(40, 0.1, skew);
-        let a = SystemMatrix {
-            pattern: &p,
-            values: &v,
-            symmetric,
-        };
+        let p = Arc::new(p);
+        let a = SystemMatrix { pattern: &p, values: &v, symmetric };
         let x_true: Vec<f64> = (0..p.n).map(|i| (i as f64 * 0.37).sin()).collect();
         let mut b = vec![0.0; p.n];
         a.apply(&x_true, &mut b);
         let mut x = vec![0.0; p.n];
-        let stats = solver.solve(a, &b, &mut x).unwrap();
-        let err = x
-            .iter()
-            .zip(&x_true)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+        solver.factor(a).unwrap();
+        let stats = solver.solve(&b, &mut x).unwrap();
+        let err = x.iter().zip(&x_true).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(err < 1e-8, "{}: error {err}", stats.method);
     }
 
@@ -374,20 +417,24 @@ mod tests {
         check(&mut Direct::default(), false, 0.05);
         check(&mut Iterative::default(), true, 0.0);
         check(&mut Iterative::default(), false, 0.05);
+        check(&mut Auto::default(), true, 0.0);
+        check(&mut Auto::default(), false, 0.05);
+        // A Krylov cap too small for the system: Auto must fall back to the direct solver.
+        let mut auto = Auto { krylov_cap: 2, ..Default::default() };
+        check(&mut auto, true, 0.0);
     }
 
     #[test]
     fn indefinite_symmetric_falls_back_to_lu() {
         let (p, mut v) = chain(10, 0.1, 0.0);
         v[p.diag[3]] = -5.0;
-        let a = SystemMatrix {
-            pattern: &p,
-            values: &v,
-            symmetric: true,
-        };
+        let p = Arc::new(p);
+        let a = SystemMatrix { pattern: &p, values: &v, symmetric: true };
         let b: Vec<f64> = (0..p.n).map(|i| i as f64).collect();
         let mut x = vec![0.0; p.n];
-        let st = Direct::default().solve(a, &b, &mut x).unwrap();
+        let mut d = Direct::default();
+        d.factor(a).unwrap();
+        let st = d.solve(&b, &mut x).unwrap();
         assert_eq!(st.method, "lu");
         assert!(st.relative_residual < 1e-12);
     }

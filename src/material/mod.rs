@@ -33,10 +33,7 @@ pub struct History {
 
 impl History {
     pub fn virgin() -> Self {
-        Self {
-            be: Mat3::identity(),
-            eps_p: 0.0,
-        }
+        Self { be: Mat3::identity(), eps_p: 0.0 }
     }
 }
 
@@ -51,15 +48,16 @@ pub enum Regime {
     Apex = 2,
 }
 
-/// Result of a stress update at a trial state.
+/// Result of a stress update at a trial state. The history it implies is formed by
+/// [`ConstitutiveLaw::commit`] once the step is accepted (not at every Newton iterate).
 #[derive(Clone, Copy, Debug)]
 pub struct Response {
     /// Kirchhoff stress τ (with π_h as mean stress when a pressure was given).
     pub tau: Mat3,
     /// The law's own Kirchhoff mean stress π_law = K θ (tension cut-off applied).
     pub pi_law: f64,
-    /// History to commit if this trial state is accepted.
-    pub history: History,
+    /// Plastic multiplier increment Δγ (0 for an elastic update).
+    pub dgamma: f64,
     pub regime: Regime,
 }
 
@@ -83,13 +81,10 @@ pub trait ConstitutiveLaw {
     fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response;
 
     /// Stress update and its consistent tangent (in-plane directions k, l < `dim`).
-    fn update_with_tangent(
-        &self,
-        be_trial: &Mat3,
-        history: &History,
-        pressure: Option<f64>,
-        dim: usize,
-    ) -> (Response, PointTangent);
+    fn update_with_tangent(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dim: usize) -> (Response, PointTangent);
+
+    /// The history after an accepted update `r` from the trial state `be_trial`.
+    fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History;
 
     /// Small-strain bulk modulus K (Pa).
     fn bulk_modulus(&self) -> f64;
@@ -132,14 +127,12 @@ impl ConstitutiveLaw for Law {
         dispatch!(self, l => l.update(be_trial, history, pressure))
     }
     #[inline]
-    fn update_with_tangent(
-        &self,
-        be_trial: &Mat3,
-        history: &History,
-        pressure: Option<f64>,
-        dim: usize,
-    ) -> (Response, PointTangent) {
+    fn update_with_tangent(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dim: usize) -> (Response, PointTangent) {
         dispatch!(self, l => l.update_with_tangent(be_trial, history, pressure, dim))
+    }
+    #[inline]
+    fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
+        dispatch!(self, l => l.commit(be_trial, history, r))
     }
     fn bulk_modulus(&self) -> f64 {
         dispatch!(self, l => l.bulk_modulus())
@@ -179,13 +172,7 @@ pub(crate) mod testing {
 
     /// Largest relative error between the analytic tangent and central differences of the
     /// stress update, over the in-plane directions (and the pressure, when given).
-    pub fn tangent_error<L: ConstitutiveLaw>(
-        law: &L,
-        be: &Mat3,
-        hist: &History,
-        pressure: Option<f64>,
-        dim: usize,
-    ) -> f64 {
+    pub fn tangent_error<L: ConstitutiveLaw>(law: &L, be: &Mat3, hist: &History, pressure: Option<f64>, dim: usize) -> f64 {
         let (r0, t) = law.update_with_tangent(be, hist, pressure, dim);
         let scale = norm(&r0.tau).max(law.shear_modulus() * 1e-3);
         let h = 1e-6;

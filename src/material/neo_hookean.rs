@@ -67,12 +67,7 @@ impl NeoHookean {
     pub fn trial(&self, b: &Mat3) -> ElasticTrial {
         let (theta, scale) = volumetric_split(b);
         let bbar = b * scale;
-        ElasticTrial {
-            theta,
-            bbar,
-            s: dev(&bbar) * self.shear,
-            mu_bar: self.shear * bbar.trace() / 3.0,
-        }
+        ElasticTrial { theta, bbar, s: dev(&bbar) * self.shear, mu_bar: self.shear * bbar.trace() / 3.0 }
     }
 
     /// Directional derivative of the trial quantities along l.
@@ -81,11 +76,24 @@ impl NeoHookean {
         let trl = l.trace();
         let lb = l * t.bbar;
         let dbbar = lb + lb.transpose() - t.bbar * (2.0 / 3.0 * trl);
-        ElasticTrialDerivative {
-            dtheta: trl,
-            ds: dev(&dbbar) * self.shear,
-            dmu_bar: self.shear * dbbar.trace() / 3.0,
+        ElasticTrialDerivative { dtheta: trl, ds: dev(&dbbar) * self.shear, dmu_bar: self.shear * dbbar.trace() / 3.0 }
+    }
+
+    /// Derivative along the basis direction l = e_k ⊗ e_l, in closed form:
+    /// δb̄ has row k = b̄'s row l, plus column k = b̄'s column l, minus ⅔ δ_kl b̄.
+    #[inline]
+    pub fn trial_derivative_basis(&self, t: &ElasticTrial, k: usize, l: usize) -> ElasticTrialDerivative {
+        let b = &t.bbar;
+        let mut db = Mat3::zeros();
+        for j in 0..3 {
+            db[(k, j)] += b[(l, j)];
+            db[(j, k)] += b[(j, l)];
         }
+        let dkl = if k == l { 1.0 } else { 0.0 };
+        if dkl != 0.0 {
+            db -= b * (2.0 / 3.0);
+        }
+        ElasticTrialDerivative { dtheta: dkl, ds: dev(&db) * self.shear, dmu_bar: self.shear * db.trace() / 3.0 }
     }
 
     /// ψ(b) of eq. 10.
@@ -96,52 +104,32 @@ impl NeoHookean {
 }
 
 impl ConstitutiveLaw for NeoHookean {
-    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
+    fn update(&self, be_trial: &Mat3, _history: &History, pressure: Option<f64>) -> Response {
         let t = self.trial(be_trial);
         let pi_law = self.bulk * t.theta;
         let pi = pressure.unwrap_or(pi_law);
-        Response {
-            tau: t.s + eye() * pi,
-            pi_law,
-            history: History {
-                be: *be_trial,
-                eps_p: history.eps_p,
-            },
-            regime: Regime::Elastic,
-        }
+        Response { tau: t.s + eye() * pi, pi_law, dgamma: 0.0, regime: Regime::Elastic }
     }
 
-    fn update_with_tangent(
-        &self,
-        be_trial: &Mat3,
-        history: &History,
-        pressure: Option<f64>,
-        dim: usize,
-    ) -> (Response, PointTangent) {
+    fn update_with_tangent(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dim: usize) -> (Response, PointTangent) {
         let r = self.update(be_trial, history, pressure);
         let t = self.trial(be_trial);
         let vol = if pressure.is_some() { 0.0 } else { self.bulk };
-        let dtau = Tangent::from_directions(dim, |l| {
-            let d = self.trial_derivative(&t, l);
-            d.ds + eye() * (vol * d.dtheta)
-        });
+        let mut dtau = Tangent::zeros();
+        for k in 0..dim {
+            for l in 0..dim {
+                let d = self.trial_derivative_basis(&t, k, l);
+                dtau.d[k][l] = d.ds + eye() * (vol * d.dtheta);
+            }
+        }
         let dpi_law = ScalarTangent::from_directions(dim, |l| self.bulk * l.trace());
-        let dtau_dp = if pressure.is_some() {
-            eye()
-        } else {
-            Mat3::zeros()
-        };
-        (
-            r,
-            PointTangent {
-                dtau,
-                dpi_law,
-                dtau_dp,
-                dpi_law_dp: 0.0,
-            },
-        )
+        let dtau_dp = if pressure.is_some() { eye() } else { Mat3::zeros() };
+        (r, PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp: 0.0 })
     }
 
+    fn commit(&self, be_trial: &Mat3, history: &History, _r: &Response) -> History {
+        History { be: *be_trial, eps_p: history.eps_p }
+    }
     fn bulk_modulus(&self) -> f64 {
         self.bulk
     }
@@ -187,13 +175,8 @@ mod tests {
                 for l in 0..3 {
                     let e = basis(k, l);
                     let h = 1e-6;
-                    let fd = (nh.energy(&perturb(&b, &e, h)) - nh.energy(&perturb(&b, &e, -h)))
-                        / (2.0 * h);
-                    assert!(
-                        (fd - ddot(&tau, &e)).abs() < 1e-7 * nh.shear,
-                        "{k}{l}: {fd} vs {}",
-                        tau[(k, l)]
-                    );
+                    let fd = (nh.energy(&perturb(&b, &e, h)) - nh.energy(&perturb(&b, &e, -h))) / (2.0 * h);
+                    assert!((fd - ddot(&tau, &e)).abs() < 1e-7 * nh.shear, "{k}{l}: {fd} vs {}", tau[(k, l)]);
                 }
             }
         }
@@ -207,6 +190,25 @@ mod tests {
             assert!(e < 1e-6, "irreducible tangent error {e}");
             let e = tangent_error(&nh, &b, &History::virgin(), Some(-3.0e3), 2);
             assert!(e < 1e-6, "mixed tangent error {e}");
+        }
+    }
+
+    #[test]
+    fn basis_derivative_matches_the_general_one() {
+        let nh = law();
+        for b in states() {
+            let t = nh.trial(&b);
+            for k in 0..3 {
+                for l in 0..3 {
+                    let a = nh.trial_derivative(&t, &crate::tensor::basis(k, l));
+                    let c = nh.trial_derivative_basis(&t, k, l);
+                    assert!(
+                        crate::tensor::norm(&(a.ds - c.ds)) < 1e-12 * nh.shear
+                            && (a.dmu_bar - c.dmu_bar).abs() < 1e-12 * nh.shear
+                            && a.dtheta == c.dtheta
+                    );
+                }
+            }
         }
     }
 

@@ -23,10 +23,7 @@ pub fn energies(model: &Model, p: &Particles) -> Energies {
     let g = model.gravity;
     for i in 0..p.len() {
         e.kinetic += 0.5 * p.mass[i] * (p.v[i][0].powi(2) + p.v[i][1].powi(2));
-        e.strain += p.volume0[i]
-            * model.materials[p.material[i] as usize]
-                .law
-                .stored_energy(&p.history[i].be);
+        e.strain += p.volume0[i] * model.materials[p.material[i] as usize].law.stored_energy(&p.history[i].be);
         e.gravitational -= p.mass[i] * (g[0] * p.x[i][0] + g[1] * p.x[i][1]);
     }
     e

@@ -44,10 +44,7 @@ struct R<'a>(&'a [u8], usize);
 
 impl R<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        let s = self
-            .0
-            .get(self.1..self.1 + n)
-            .ok_or("checkpoint is truncated")?;
+        let s = self.0.get(self.1..self.1 + n).ok_or("checkpoint is truncated")?;
         self.1 += n;
         Ok(s)
     }
@@ -131,18 +128,6 @@ pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
         p.body.push(((tag >> 24) & 0xffff) as u16);
     }
     let len = r.u()? as usize;
-    let output_state = String::from_utf8(r.take(len)?.to_vec())
-        .map_err(|_| "checkpoint output index is not UTF-8")?;
-    Ok((
-        Clock {
-            fingerprint,
-            time,
-            steps,
-            dt,
-            newton_iterations,
-            step_cuts,
-            output_state,
-        },
-        p,
-    ))
+    let output_state = String::from_utf8(r.take(len)?.to_vec()).map_err(|_| "checkpoint output index is not UTF-8")?;
+    Ok((Clock { fingerprint, time, steps, dt, newton_iterations, step_cuts, output_state }, p))
 }

@@ -29,10 +29,7 @@ pub struct OutputWriter {
 impl OutputWriter {
     pub fn create(dir: &Path) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir)?;
-        Ok(Self {
-            dir: dir.to_path_buf(),
-            index: OutputIndex::default(),
-        })
+        Ok(Self { dir: dir.to_path_buf(), index: OutputIndex::default() })
     }
 
     pub fn path(&self, name: &str) -> PathBuf {

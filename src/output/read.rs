@@ -22,10 +22,7 @@ pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
     let Some(Piece::Inline(p)) = pieces.into_iter().next() else {
         return Err(format!("{}: no inline piece", path.display()));
     };
-    let pts: Vec<f64> = p
-        .points
-        .cast_into()
-        .ok_or_else(|| format!("{}: unreadable points", path.display()))?;
+    let pts: Vec<f64> = p.points.cast_into().ok_or_else(|| format!("{}: unreadable points", path.display()))?;
     let x = pts.chunks(3).map(|c| [c[0], c[1]]).collect();
     let mut fields = BTreeMap::new();
     for a in p.data.point {
@@ -50,11 +47,8 @@ pub fn read_pvd(path: &Path) -> Result<Vec<(f64, String)>, String> {
     };
     let mut out = Vec::new();
     for line in text.lines().filter(|l| l.contains("<DataSet")) {
-        let t = attr(line, "timestep")
-            .and_then(|s| s.parse().ok())
-            .ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
-        let f =
-            attr(line, "file").ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
+        let t = attr(line, "timestep").and_then(|s| s.parse().ok()).ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
+        let f = attr(line, "file").ok_or_else(|| format!("{}: bad DataSet line", path.display()))?;
         out.push((t, f));
     }
     Ok(out)
@@ -77,20 +71,13 @@ impl Series {
 pub fn read_series(path: &Path) -> Result<Series, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = text.lines();
-    let columns: Vec<String> = lines
-        .next()
-        .ok_or_else(|| format!("{}: empty", path.display()))?
-        .split(',')
-        .map(|s| s.to_string())
-        .collect();
+    let columns: Vec<String> =
+        lines.next().ok_or_else(|| format!("{}: empty", path.display()))?.split(',').map(|s| s.to_string()).collect();
     let rows = lines
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             l.split(',')
-                .map(|v| {
-                    v.parse::<f64>()
-                        .map_err(|_| format!("{}: bad number {v:?}", path.display()))
-                })
+                .map(|v| v.parse::<f64>().map_err(|_| format!("{}: bad number {v:?}", path.display())))
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;

@@ -19,17 +19,7 @@ fn vec3(v: &[[f64; 2]]) -> Vec<f64> {
 }
 
 fn tensor(m: &Mat3) -> [f64; 9] {
-    [
-        m[(0, 0)],
-        m[(0, 1)],
-        m[(0, 2)],
-        m[(1, 0)],
-        m[(1, 1)],
-        m[(1, 2)],
-        m[(2, 0)],
-        m[(2, 1)],
-        m[(2, 2)],
-    ]
+    [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]]
 }
 
 fn vtk(piece: UnstructuredGridPiece) -> Vtk {
@@ -44,8 +34,7 @@ fn vtk(piece: UnstructuredGridPiece) -> Vtk {
 
 fn write(path: &Path, v: Vtk) -> std::io::Result<()> {
     let mut bytes = Vec::new();
-    v.write_xml(&mut bytes)
-        .map_err(|e| std::io::Error::other(format!("VTU encoding failed: {e}")))?;
+    v.write_xml(&mut bytes).map_err(|e| std::io::Error::other(format!("VTU encoding failed: {e}")))?;
     write_atomic(path, &bytes)
 }
 
@@ -53,19 +42,12 @@ fn write(path: &Path, v: Vtk) -> std::io::Result<()> {
 pub fn write_particles(path: &Path, p: &Particles) -> std::io::Result<()> {
     let n = p.len();
     let cells = Cells {
-        cell_verts: VertexNumbers::XML {
-            connectivity: (0..n as u64).collect(),
-            offsets: (1..=n as u64).collect(),
-        },
+        cell_verts: VertexNumbers::XML { connectivity: (0..n as u64).collect(), offsets: (1..=n as u64).collect() },
         types: vec![CellType::Vertex; n],
     };
     let stress: Vec<f64> = p.stress.iter().flat_map(tensor).collect();
     let pressure: Vec<f64> = p.stress.iter().map(|s| -s.trace() / 3.0).collect();
-    let mises: Vec<f64> = p
-        .stress
-        .iter()
-        .map(|s| 1.5f64.sqrt() * norm(&dev(s)))
-        .collect();
+    let mises: Vec<f64> = p.stress.iter().map(|s| 1.5f64.sqrt() * norm(&dev(s))).collect();
     let eps: Vec<f64> = p.history.iter().map(|h| h.eps_p).collect();
     let jac: Vec<f64> = p.f.iter().map(|f| f.determinant()).collect();
     let vol: Vec<f64> = (0..n).map(|i| p.volume(i)).collect();
@@ -81,22 +63,10 @@ pub fn write_particles(path: &Path, p: &Particles) -> std::io::Result<()> {
         Attribute::scalars("mass", 1).with_data(p.mass.clone()),
         Attribute::scalars("volume", 1).with_data(vol),
         Attribute::scalars("regime", 1).with_data(p.regime.clone()),
-        Attribute::scalars("material", 1)
-            .with_data(p.material.iter().map(|&m| m as i32).collect::<Vec<_>>()),
-        Attribute::scalars("body", 1)
-            .with_data(p.body.iter().map(|&m| m as i32).collect::<Vec<_>>()),
+        Attribute::scalars("material", 1).with_data(p.material.iter().map(|&m| m as i32).collect::<Vec<_>>()),
+        Attribute::scalars("body", 1).with_data(p.body.iter().map(|&m| m as i32).collect::<Vec<_>>()),
     ];
-    write(
-        path,
-        vtk(UnstructuredGridPiece {
-            points: IOBuffer::F64(vec3(&p.x)),
-            cells,
-            data: Attributes {
-                point,
-                cell: vec![],
-            },
-        }),
-    )
+    write(path, vtk(UnstructuredGridPiece { points: IOBuffer::F64(vec3(&p.x)), cells, data: Attributes { point, cell: vec![] } }))
 }
 
 /// Nodal fields written with the grid.
@@ -108,19 +78,11 @@ pub struct GridFields<'a> {
     pub pressure: Option<&'a [f64]>,
 }
 
-pub fn write_grid(
-    path: &Path,
-    model: &Model,
-    fields: Option<GridFields<'_>>,
-) -> std::io::Result<()> {
+pub fn write_grid(path: &Path, model: &Model, fields: Option<GridFields<'_>>) -> std::io::Result<()> {
     let mesh = &model.mesh;
     let nn = mesh.kind.nodes() as u64;
     let ne = mesh.n_elements() as u64;
-    let cell_type = if mesh.kind.nodes() == 3 {
-        CellType::Triangle
-    } else {
-        CellType::Quad
-    };
+    let cell_type = if mesh.kind.nodes() == 3 { CellType::Triangle } else { CellType::Quad };
     let cells = Cells {
         cell_verts: VertexNumbers::XML {
             connectivity: mesh.connectivity().iter().map(|&c| c as u64).collect(),
@@ -128,39 +90,18 @@ pub fn write_grid(
         },
         types: vec![cell_type; ne as usize],
     };
-    let fixity: Vec<i32> = model
-        .fixed
-        .iter()
-        .map(|f| f[0] as i32 + 2 * f[1] as i32)
-        .collect();
+    let fixity: Vec<i32> = model.fixed.iter().map(|f| f[0] as i32 + 2 * f[1] as i32).collect();
     let mut point = vec![Attribute::scalars("fixity", 1).with_data(fixity)];
     if let Some(f) = fields {
         point.push(Attribute::scalars("mass", 1).with_data(f.mass.to_vec()));
         point.push(Attribute::vectors("velocity").with_data(vec3(f.velocity)));
-        point.push(
-            Attribute::scalars("active", 1)
-                .with_data(f.active.iter().map(|&a| a as i32).collect::<Vec<_>>()),
-        );
+        point.push(Attribute::scalars("active", 1).with_data(f.active.iter().map(|&a| a as i32).collect::<Vec<_>>()));
         if let Some(p) = f.pressure {
-            let pr: Vec<f64> = p
-                .iter()
-                .zip(f.active)
-                .map(|(&pi, &a)| if a { -pi } else { 0.0 })
-                .collect();
+            let pr: Vec<f64> = p.iter().zip(f.active).map(|(&pi, &a)| if a { -pi } else { 0.0 }).collect();
             point.push(Attribute::scalars("pressure", 1).with_data(pr));
         }
     }
-    write(
-        path,
-        vtk(UnstructuredGridPiece {
-            points: IOBuffer::F64(vec3(&mesh.nodes)),
-            cells,
-            data: Attributes {
-                point,
-                cell: vec![],
-            },
-        }),
-    )
+    write(path, vtk(UnstructuredGridPiece { points: IOBuffer::F64(vec3(&mesh.nodes)), cells, data: Attributes { point, cell: vec![] } }))
 }
 
 /// A PVD collection: (time, file name relative to the PVD).
@@ -169,9 +110,7 @@ pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> 
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
     );
     for (t, f) in entries {
-        s.push_str(&format!(
-            "    <DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{f}\"/>\n"
-        ));
+        s.push_str(&format!("    <DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{f}\"/>\n"));
     }
     s.push_str("  </Collection>\n</VTKFile>\n");
     write_atomic(path, s.as_bytes())

@@ -65,27 +65,13 @@ pub struct Seed {
 
 /// Points of a body: `h` is the target cell size, `count` the points per cell, `kind` and
 /// `diagonal` those of the background grid.
-pub fn seed_points(
-    shape: &BodyShape,
-    h: f64,
-    count: usize,
-    kind: ElementKind,
-    diagonal: Diagonal,
-) -> Result<Vec<Seed>, String> {
+pub fn seed_points(shape: &BodyShape, h: f64, count: usize, kind: ElementKind, diagonal: Diagonal) -> Result<Vec<Seed>, String> {
     match shape {
         BodyShape::Rectangle { min, max } => {
             let (w, ht) = (max[0] - min[0], max[1] - min[1]);
             let nx = ((w / h).round() as usize).max(1);
             let ny = ((ht / h).round() as usize).max(1);
-            let body = StructuredGrid {
-                origin: *min,
-                cell: [w / nx as f64, ht / ny as f64],
-                nx,
-                ny,
-                kind,
-                diagonal,
-            }
-            .build();
+            let body = StructuredGrid { origin: *min, cell: [w / nx as f64, ht / ny as f64], nx, ny, kind, diagonal }.build();
             let mut out = Vec::new();
             match kind {
                 ElementKind::Tri3 => {
@@ -97,10 +83,7 @@ pub fn seed_points(
                 }
                 ElementKind::Quad4 => {
                     let rule = quadrature::quad(count).ok_or_else(|| {
-                        format!(
-                            "{count} points per cell is not a quadrilateral rule (use one of {:?})",
-                            quadrature::QUAD_COUNTS
-                        )
+                        format!("{count} points per cell is not a quadrilateral rule (use one of {:?})", quadrature::QUAD_COUNTS)
                     })?;
                     for e in 0..body.n_elements() {
                         let c = body.element_coords(e);
@@ -108,14 +91,9 @@ pub fn seed_points(
                         let area = polygon_area(&c);
                         for q in &rule {
                             let s = quad_shape(&p, [q.coords[0], q.coords[1]]);
-                            let x = (0..4).fold([0.0; 2], |acc, a| {
-                                [acc[0] + s.n[a] * p[a][0], acc[1] + s.n[a] * p[a][1]]
-                            });
+                            let x = (0..4).fold([0.0; 2], |acc, a| [acc[0] + s.n[a] * p[a][0], acc[1] + s.n[a] * p[a][1]]);
                             // Exact for parallelograms (constant Jacobian), which all body cells are.
-                            out.push(Seed {
-                                x,
-                                volume: q.weight * area,
-                            });
+                            out.push(Seed { x, volume: q.weight * area });
                         }
                     }
                 }
@@ -126,9 +104,7 @@ pub fn seed_points(
             let rule = triangle_rule(count)?;
             let mut out = Vec::new();
             for t in triangulate(vertices)? {
-                let longest = (0..3)
-                    .map(|i| dist(t[i], t[(i + 1) % 3]))
-                    .fold(0.0, f64::max);
+                let longest = (0..3).map(|i| dist(t[i], t[(i + 1) % 3])).fold(0.0, f64::max);
                 let m = ((longest / h).ceil() as usize).max(1);
                 for sub in subdivide(&t, m) {
                     triangle_points(&sub, &rule, &mut out);
@@ -140,23 +116,15 @@ pub fn seed_points(
 }
 
 fn triangle_rule(count: usize) -> Result<Vec<QuadraturePoint>, String> {
-    quadrature::triangle(count).ok_or_else(|| {
-        format!(
-            "{count} points per cell is not a triangle rule (use one of {:?})",
-            quadrature::TRIANGLE_COUNTS
-        )
-    })
+    quadrature::triangle(count)
+        .ok_or_else(|| format!("{count} points per cell is not a triangle rule (use one of {:?})", quadrature::TRIANGLE_COUNTS))
 }
 
 fn triangle_points(t: &[[f64; 2]; 3], rule: &[QuadraturePoint], out: &mut Vec<Seed>) {
     let area = polygon_area(t).abs();
     for q in rule {
-        let x =
-            [0, 1].map(|c| q.coords[0] * t[0][c] + q.coords[1] * t[1][c] + q.coords[2] * t[2][c]);
-        out.push(Seed {
-            x,
-            volume: q.weight * area,
-        });
+        let x = [0, 1].map(|c| q.coords[0] * t[0][c] + q.coords[1] * t[1][c] + q.coords[2] * t[2][c]);
+        out.push(Seed { x, volume: q.weight * area });
     }
 }
 
@@ -185,10 +153,7 @@ fn subdivide(t: &[[f64; 2]; 3], m: usize) -> Vec<[[f64; 2]; 3]> {
 /// Ear-clipping triangulation of a simple polygon (counter-clockwise triangles).
 pub fn triangulate(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>, String> {
     if vertices.len() < 3 {
-        return Err(format!(
-            "a polygon needs at least 3 vertices, got {}",
-            vertices.len()
-        ));
+        return Err(format!("a polygon needs at least 3 vertices, got {}", vertices.len()));
     }
     let mut v: Vec<[f64; 2]> = vertices.to_vec();
     if polygon_area(&v) < 0.0 {
@@ -197,9 +162,7 @@ pub fn triangulate(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>, String> 
     if polygon_area(&v) <= 0.0 {
         return Err("the polygon has zero area".into());
     }
-    let cross = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
-        (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    };
+    let cross = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     let mut idx: Vec<usize> = (0..v.len()).collect();
     let mut out = Vec::new();
     while idx.len() > 3 {
@@ -212,10 +175,7 @@ pub fn triangulate(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>, String> 
             // No other vertex inside the candidate ear.
             idx.iter().all(|&o| {
                 let p = v[o];
-                p == a
-                    || p == b
-                    || p == c
-                    || !(cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0)
+                p == a || p == b || p == c || !(cross(a, b, p) >= 0.0 && cross(b, c, p) >= 0.0 && cross(c, a, p) >= 0.0)
             })
         });
         let Some(k) = ear else {
@@ -239,10 +199,7 @@ mod tests {
     #[test]
     fn rectangle_volume_is_exact_when_not_a_multiple_of_the_cell() {
         // Seed geometry: 0.15 m is 37.5 cells of 0.004 m.
-        let shape = BodyShape::Rectangle {
-            min: [-0.1, 0.0],
-            max: [0.1, 0.15],
-        };
+        let shape = BodyShape::Rectangle { min: [-0.1, 0.0], max: [0.1, 0.15] };
         for (kind, n) in [(ElementKind::Tri3, 12), (ElementKind::Quad4, 4)] {
             let pts = seed_points(&shape, 0.004, n, kind, Diagonal::Right).unwrap();
             let vol: f64 = pts.iter().map(|s| s.volume).sum();
@@ -250,43 +207,18 @@ mod tests {
             assert!((vol - 0.03).abs() < 1e-12 * 0.03, "{vol}");
             let per_cell = if kind == ElementKind::Tri3 { 2 * n } else { n };
             assert_eq!(pts.len(), 50 * 38 * per_cell);
-            assert!(
-                pts.iter()
-                    .all(|s| s.x[0] > -0.1 && s.x[0] < 0.1 && s.x[1] > 0.0 && s.x[1] < 0.15)
-            );
+            assert!(pts.iter().all(|s| s.x[0] > -0.1 && s.x[0] < 0.1 && s.x[1] > 0.0 && s.x[1] < 0.15));
         }
     }
 
     #[test]
     fn polygon_volume_is_exact() {
         // An L-shape (non-convex) given clockwise.
-        let l = vec![
-            [0.0, 0.0],
-            [0.0, 2.0],
-            [1.0, 2.0],
-            [1.0, 1.0],
-            [2.0, 1.0],
-            [2.0, 0.0],
-        ];
-        let pts = seed_points(
-            &BodyShape::Polygon {
-                vertices: l.clone(),
-            },
-            0.3,
-            6,
-            ElementKind::Tri3,
-            Diagonal::Right,
-        )
-        .unwrap();
+        let l = vec![[0.0, 0.0], [0.0, 2.0], [1.0, 2.0], [1.0, 1.0], [2.0, 1.0], [2.0, 0.0]];
+        let pts = seed_points(&BodyShape::Polygon { vertices: l.clone() }, 0.3, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
         let vol: f64 = pts.iter().map(|s| s.volume).sum();
         assert!((vol - 3.0).abs() < 1e-12);
-        assert!(
-            pts.iter().all(|s| !(s.x[0] > 1.0 && s.x[1] > 1.0)),
-            "a point outside the L"
-        );
-        assert!(
-            triangulate(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).is_err(),
-            "bow-tie accepted"
-        );
+        assert!(pts.iter().all(|s| !(s.x[0] > 1.0 && s.x[1] > 1.0)), "a point outside the L");
+        assert!(triangulate(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).is_err(), "bow-tie accepted");
     }
 }

@@ -41,15 +41,7 @@ impl Particles {
     }
 
     /// Add an unstressed point at rest in its reference state.
-    pub fn push(
-        &mut self,
-        x: [f64; 2],
-        volume0: f64,
-        density: f64,
-        velocity: [f64; 2],
-        material: u16,
-        body: u16,
-    ) {
+    pub fn push(&mut self, x: [f64; 2], volume0: f64, density: f64, velocity: [f64; 2], material: u16, body: u16) {
         self.x.push(x);
         self.u.push([0.0; 2]);
         self.v.push(velocity);
@@ -78,14 +70,7 @@ impl Particles {
 
 impl Particles {
     /// Add the points of a body.
-    pub fn add_body(
-        &mut self,
-        seeds: &[generate::Seed],
-        density: f64,
-        velocity: [f64; 2],
-        material: u16,
-        body: u16,
-    ) {
+    pub fn add_body(&mut self, seeds: &[generate::Seed], density: f64, velocity: [f64; 2], material: u16, body: u16) {
         for s in seeds {
             self.push(s.x, s.volume, density, velocity, material, body);
         }

@@ -24,26 +24,13 @@ pub const QUAD_COUNTS: [usize; 5] = [1, 4, 9, 16, 25];
 
 fn orbit3(a: f64, b: f64, w: f64, out: &mut Vec<QuadraturePoint>) {
     for c in [[a, b, b], [b, a, b], [b, b, a]] {
-        out.push(QuadraturePoint {
-            coords: c,
-            weight: w,
-        });
+        out.push(QuadraturePoint { coords: c, weight: w });
     }
 }
 
 fn orbit6(a: f64, b: f64, c: f64, w: f64, out: &mut Vec<QuadraturePoint>) {
-    for p in [
-        [a, b, c],
-        [a, c, b],
-        [b, a, c],
-        [b, c, a],
-        [c, a, b],
-        [c, b, a],
-    ] {
-        out.push(QuadraturePoint {
-            coords: p,
-            weight: w,
-        });
+    for p in [[a, b, c], [a, c, b], [b, a, c], [b, c, a], [c, a, b], [c, b, a]] {
+        out.push(QuadraturePoint { coords: p, weight: w });
     }
 }
 
@@ -52,76 +39,23 @@ pub fn triangle(n: usize) -> Option<Vec<QuadraturePoint>> {
     let mut q = Vec::with_capacity(n);
     let third = 1.0 / 3.0;
     match n {
-        1 => q.push(QuadraturePoint {
-            coords: [third; 3],
-            weight: 1.0,
-        }),
+        1 => q.push(QuadraturePoint { coords: [third; 3], weight: 1.0 }),
         3 => orbit3(2.0 / 3.0, 1.0 / 6.0, third, &mut q),
         6 => {
-            orbit3(
-                0.108103018168070,
-                0.445948490915965,
-                0.223381589678011,
-                &mut q,
-            );
-            orbit3(
-                0.816847572980459,
-                0.091576213509771,
-                0.109951743655322,
-                &mut q,
-            );
+            orbit3(0.108103018168070, 0.445948490915965, 0.223381589678011, &mut q);
+            orbit3(0.816847572980459, 0.091576213509771, 0.109951743655322, &mut q);
         }
         12 => {
-            orbit3(
-                0.501426509658179,
-                0.249286745170910,
-                0.116786275726379,
-                &mut q,
-            );
-            orbit3(
-                0.873821971016996,
-                0.063089014491502,
-                0.050844906370207,
-                &mut q,
-            );
-            orbit6(
-                0.053145049844817,
-                0.310352451033784,
-                0.636502499121399,
-                0.082851075618374,
-                &mut q,
-            );
+            orbit3(0.501426509658179, 0.249286745170910, 0.116786275726379, &mut q);
+            orbit3(0.873821971016996, 0.063089014491502, 0.050844906370207, &mut q);
+            orbit6(0.053145049844817, 0.310352451033784, 0.636502499121399, 0.082851075618374, &mut q);
         }
         16 => {
-            q.push(QuadraturePoint {
-                coords: [third; 3],
-                weight: 0.144315607677787,
-            });
-            orbit3(
-                0.081414823414554,
-                0.459292588292723,
-                0.095091634267285,
-                &mut q,
-            );
-            orbit3(
-                0.658861384496480,
-                0.170569307751760,
-                0.103217370534718,
-                &mut q,
-            );
-            orbit3(
-                0.898905543365938,
-                0.050547228317031,
-                0.032458497623198,
-                &mut q,
-            );
-            orbit6(
-                0.008394777409958,
-                0.263112829634638,
-                0.728492392955404,
-                0.027230314174435,
-                &mut q,
-            );
+            q.push(QuadraturePoint { coords: [third; 3], weight: 0.144315607677787 });
+            orbit3(0.081414823414554, 0.459292588292723, 0.095091634267285, &mut q);
+            orbit3(0.658861384496480, 0.170569307751760, 0.103217370534718, &mut q);
+            orbit3(0.898905543365938, 0.050547228317031, 0.032458497623198, &mut q);
+            orbit6(0.008394777409958, 0.263112829634638, 0.728492392955404, 0.027230314174435, &mut q);
         }
         _ => return None,
     }
@@ -167,10 +101,7 @@ pub fn quad(count: usize) -> Option<Vec<QuadraturePoint>> {
     let mut q = Vec::with_capacity(count);
     for j in 0..n {
         for i in 0..n {
-            q.push(QuadraturePoint {
-                coords: [x[i], x[j], 0.0],
-                weight: w[i] * w[j] / 4.0,
-            });
+            q.push(QuadraturePoint { coords: [x[i], x[j], 0.0], weight: w[i] * w[j] / 4.0 });
         }
     }
     Some(q)
@@ -192,19 +123,12 @@ mod tests {
             assert_eq!(q.len(), n);
             for a in 0..=degree {
                 for b in 0..=degree - a {
-                    let num: f64 = q
-                        .iter()
-                        .map(|p| p.weight * p.coords[1].powi(a as i32) * p.coords[2].powi(b as i32))
-                        .sum();
+                    let num: f64 = q.iter().map(|p| p.weight * p.coords[1].powi(a as i32) * p.coords[2].powi(b as i32)).sum();
                     let exact = 2.0 * factorial(a) * factorial(b) / factorial(a + b + 2);
-                    assert!(
-                        (num - exact).abs() < 1e-13,
-                        "n={n} λ1^{a} λ2^{b}: {num} vs {exact}"
-                    );
+                    assert!((num - exact).abs() < 1e-13, "n={n} λ1^{a} λ2^{b}: {num} vs {exact}");
                 }
             }
-            assert!(q.iter().all(|p| p.coords.iter().all(|&c| c > 0.0)
-                && (p.coords.iter().sum::<f64>() - 1.0).abs() < 1e-14));
+            assert!(q.iter().all(|p| p.coords.iter().all(|&c| c > 0.0) && (p.coords.iter().sum::<f64>() - 1.0).abs() < 1e-14));
         }
     }
 
@@ -214,11 +138,7 @@ mod tests {
             let (x, w) = gauss_legendre(n).unwrap();
             for k in 0..2 * n {
                 let num: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k as i32)).sum();
-                let exact = if k % 2 == 1 {
-                    0.0
-                } else {
-                    2.0 / (k as f64 + 1.0)
-                };
+                let exact = if k % 2 == 1 { 0.0 } else { 2.0 / (k as f64 + 1.0) };
                 assert!((num - exact).abs() < 1e-14, "n={n} x^{k}");
             }
         }

@@ -21,13 +21,7 @@ pub struct Colouring {
 
 /// A robust colour range for a field over several snapshots (2nd-98th percentile).
 pub fn field_range(snaps: &[&Snapshot], field: &str) -> (f64, f64) {
-    let mut v: Vec<f64> = snaps
-        .iter()
-        .filter_map(|s| s.fields.get(field))
-        .flatten()
-        .cloned()
-        .filter(|x| x.is_finite())
-        .collect();
+    let mut v: Vec<f64> = snaps.iter().filter_map(|s| s.fields.get(field)).flatten().cloned().filter(|x| x.is_finite()).collect();
     if v.is_empty() {
         return (0.0, 1.0);
     }
@@ -37,14 +31,7 @@ pub fn field_range(snaps: &[&Snapshot], field: &str) -> (f64, f64) {
     if hi > lo { (lo, hi) } else { (lo, lo + 1.0) }
 }
 
-fn draw_panel(
-    area: &Area<'_>,
-    p: &Panel<'_>,
-    c: &Colouring,
-    xr: (f64, f64),
-    yr: (f64, f64),
-    point_px: u32,
-) -> PlotResult {
+fn draw_panel(area: &Area<'_>, p: &Panel<'_>, c: &Colouring, xr: (f64, f64), yr: (f64, f64), point_px: u32) -> PlotResult {
     let mut chart = ChartBuilder::on(area)
         .caption(&p.caption, ("sans-serif", 16))
         .margin(6)
@@ -69,11 +56,7 @@ fn draw_panel(
     chart
         .draw_series(p.snapshot.x.iter().enumerate().map(|(i, x)| {
             let t = values.map(|v| (v[i] - c.range.0) / span).unwrap_or(0.5);
-            EmptyElement::at((x[0], x[1]))
-                + Rectangle::new(
-                    [(-r / 2, -r / 2), (r - r / 2, r - r / 2)],
-                    colour(t).filled(),
-                )
+            EmptyElement::at((x[0], x[1])) + Rectangle::new([(-r / 2, -r / 2), (r - r / 2, r - r / 2)], colour(t).filled())
         }))
         .map_err(err)?;
     Ok(())
@@ -81,22 +64,11 @@ fn draw_panel(
 
 /// A grid of configuration panels (rows × columns) with one colour bar, written to `path`.
 /// All panels share the axes `xr`, `yr` (m).
-pub fn configurations(
-    path: &Path,
-    title: &str,
-    panels: &[Vec<Panel<'_>>],
-    c: &Colouring,
-    xr: (f64, f64),
-    yr: (f64, f64),
-) -> PlotResult {
+pub fn configurations(path: &Path, title: &str, panels: &[Vec<Panel<'_>>], c: &Colouring, xr: (f64, f64), yr: (f64, f64)) -> PlotResult {
     init();
     let rows = panels.len().max(1);
     let cols = panels.iter().map(|r| r.len()).max().unwrap_or(1).max(1);
-    let panel_w: u32 = if cols == 1 {
-        1100
-    } else {
-        (2400 / cols as u32).clamp(380, 700)
-    };
+    let panel_w: u32 = if cols == 1 { 1100 } else { (2400 / cols as u32).clamp(380, 700) };
     let aspect = (yr.1 - yr.0) / (xr.1 - xr.0);
     let panel_h = ((panel_w as f64 - 50.0) * aspect + 70.0).clamp(160.0, 900.0) as u32;
     let bar_w = 120;
@@ -104,24 +76,14 @@ pub fn configurations(
     let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (head, body) = root.split_vertically(40);
-    head.draw(&Text::new(
-        title.to_string(),
-        (10, 10),
-        ("sans-serif", 20).into_font(),
-    ))
-    .map_err(err)?;
+    head.draw(&Text::new(title.to_string(), (10, 10), ("sans-serif", 20).into_font())).map_err(err)?;
     let (grid, bar) = body.split_horizontally(panel_w * cols as u32);
     let cells = grid.split_evenly((rows, cols));
     let pixel = (panel_w as f64 - 50.0) / (xr.1 - xr.0);
     for (ri, row) in panels.iter().enumerate() {
         for (ci, p) in row.iter().enumerate() {
             // Point size from the mean spacing of the points (volume per point).
-            let spacing = p
-                .snapshot
-                .fields
-                .get("volume")
-                .map(|v| (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt())
-                .unwrap_or(0.003);
+            let spacing = p.snapshot.fields.get("volume").map(|v| (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt()).unwrap_or(0.003);
             let px = ((spacing * pixel).ceil() as u32).clamp(1, 6);
             draw_panel(&cells[ri * cols + ci], p, c, xr, yr, px)?;
         }
@@ -156,12 +118,7 @@ pub fn curves(
         .flat_map(|c| c.points.iter())
         .chain(references.iter().flat_map(|r| r.1.iter()))
         .filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for p in all {
         x0 = x0.min(p.0);
         x1 = x1.max(p.0);
@@ -192,17 +149,8 @@ pub fn curves(
         .map_err(err)?;
     for c in curves {
         let col = SERIES[c.colour % SERIES.len()];
-        let style = if c.dashed {
-            col.mix(0.6).stroke_width(2)
-        } else {
-            col.stroke_width(2)
-        };
-        let pts: Vec<(f64, f64)> = c
-            .points
-            .iter()
-            .cloned()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect();
+        let style = if c.dashed { col.mix(0.6).stroke_width(2) } else { col.stroke_width(2) };
+        let pts: Vec<(f64, f64)> = c.points.iter().cloned().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
         if c.dashed {
             chart
                 .draw_series(DashedLineSeries::new(pts, 8, 5, style))

@@ -17,11 +17,7 @@ static FONT: Once = Once::new();
 /// Make the embedded font available as "sans-serif".
 pub fn init() {
     FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            dejavu::sans::regular(),
-        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
 }
@@ -40,11 +36,7 @@ pub fn colour(t: f64) -> RGBColor {
         (0.8, [122.0, 209.0, 81.0]),
         (1.0, [253.0, 231.0, 37.0]),
     ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
     let k = A.iter().position(|a| a.0 >= t).unwrap_or(5).max(1);
     let (t0, c0) = A[k - 1];
     let (t1, c1) = A[k];
@@ -72,18 +64,15 @@ pub fn colour_bar(area: &Area<'_>, lo: f64, hi: f64, label: &str) -> PlotResult 
     let x1 = (w as i32 / 4).max(x0 + 12);
     for y in top..bottom {
         let t = 1.0 - (y - top) as f64 / (bottom - top) as f64;
-        area.draw(&Rectangle::new([(x0, y), (x1, y + 1)], colour(t).filled()))
-            .map_err(err)?;
+        area.draw(&Rectangle::new([(x0, y), (x1, y + 1)], colour(t).filled())).map_err(err)?;
     }
     let font = ("sans-serif", 14).into_font();
     for (k, t) in [0.0, 0.5, 1.0].iter().enumerate() {
         let y = bottom - ((bottom - top) as f64 * t) as i32;
         let v = lo + t * (hi - lo);
-        area.draw(&Text::new(format!("{v:.3}"), (x1 + 4, y - 7), font.clone()))
-            .map_err(err)?;
+        area.draw(&Text::new(format!("{v:.3}"), (x1 + 4, y - 7), font.clone())).map_err(err)?;
         let _ = k;
     }
-    area.draw(&Text::new(label.to_string(), (x0, 6), font))
-        .map_err(err)?;
+    area.draw(&Text::new(label.to_string(), (x0, 6), font)).map_err(err)?;
     Ok(())
 }

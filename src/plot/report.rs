@@ -20,30 +20,15 @@ impl RunOutput {
             .ok()
             .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
             .and_then(|v| v["formulation"].as_str().map(|s| s.to_string()))
-            .unwrap_or_else(|| {
-                dir.file_name()
-                    .map(|n| n.to_string_lossy().to_string())
-                    .unwrap_or_default()
-            });
-        Ok(Self {
-            dir: dir.to_path_buf(),
-            label,
-            series,
-            snapshots,
-        })
+            .unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default());
+        Ok(Self { dir: dir.to_path_buf(), label, series, snapshots })
     }
 
     /// Dimensionless time of each snapshot (or the time, when no scales were given).
     fn snapshot_clock(&self) -> (Vec<f64>, &'static str) {
         let t = self.series.column("time").unwrap_or_default();
         match self.series.column("T") {
-            Some(tt) => (
-                self.snapshots
-                    .iter()
-                    .map(|(ts, _)| interp(&t, &tt, *ts))
-                    .collect(),
-                "T",
-            ),
+            Some(tt) => (self.snapshots.iter().map(|(ts, _)| interp(&t, &tt, *ts)).collect(), "T"),
             None => (self.snapshots.iter().map(|s| s.0).collect(), "t (s)"),
         }
     }
@@ -56,12 +41,7 @@ impl RunOutput {
             .map(|c| {
                 let k = match c {
                     Some(v) => (0..clock.len())
-                        .min_by(|&a, &b| {
-                            (clock[a] - v)
-                                .abs()
-                                .partial_cmp(&(clock[b] - v).abs())
-                                .unwrap()
-                        })
+                        .min_by(|&a, &b| (clock[a] - v).abs().partial_cmp(&(clock[b] - v).abs()).unwrap())
                         .ok_or("no snapshots")?,
                     None => clock.len().checked_sub(1).ok_or("no snapshots")?,
                 };
@@ -91,12 +71,7 @@ fn interp(x: &[f64], y: &[f64], at: f64) -> f64 {
 
 /// Axes that hold every point of the snapshots, with a margin.
 fn frame(snaps: &[&Snapshot]) -> ((f64, f64), (f64, f64)) {
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for s in snaps {
         for p in &s.x {
             x0 = x0.min(p[0]);
@@ -109,10 +84,7 @@ fn frame(snaps: &[&Snapshot]) -> ((f64, f64), (f64, f64)) {
     ((x0 - m, x1 + m), (y0.min(0.0), y1 + m))
 }
 
-const FIELDS: [(&str, &str); 2] = [
-    ("plastic_strain", "plastic strain"),
-    ("pressure", "pressure (Pa)"),
-];
+const FIELDS: [(&str, &str); 2] = [("plastic_strain", "plastic strain"), ("pressure", "pressure (Pa)")];
 
 /// Figures of one run: configurations at the given clock values (and the last), coloured by
 /// plastic strain and by pressure, and its curves.
@@ -125,29 +97,13 @@ pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
     let (xr, yr) = frame(&refs);
     let mut written = Vec::new();
     for (field, label) in FIELDS {
-        let c = Colouring {
-            field: field.into(),
-            label: label.into(),
-            range: field_range(&refs, field),
-        };
+        let c = Colouring { field: field.into(), label: label.into(), range: field_range(&refs, field) };
         let panels: Vec<Vec<Panel<'_>>> = snaps
             .iter()
-            .map(|(clk, s)| {
-                vec![Panel {
-                    snapshot: s,
-                    caption: format!("{} = {clk:.2}   (t = {:.4} s)", run.clock_name(), s.time),
-                }]
-            })
+            .map(|(clk, s)| vec![Panel { snapshot: s, caption: format!("{} = {clk:.2}   (t = {:.4} s)", run.clock_name(), s.time) }])
             .collect();
         let path = dir.join(format!("configurations_{field}.png"));
-        configurations(
-            &path,
-            &format!("{} — coloured by {label}", run.label),
-            &panels,
-            &c,
-            xr,
-            yr,
-        )?;
+        configurations(&path, &format!("{} — coloured by {label}", run.label), &panels, &c, xr, yr)?;
         written.push(path);
     }
     written.extend(plot_curves(&[&run], dir)?);
@@ -158,30 +114,14 @@ pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
 pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
     let groups: [(&str, &str, &[&str]); 3] = [
-        (
-            "energy",
-            "energy (J/m)",
-            &["kinetic_energy", "strain_energy"],
-        ),
-        (
-            "runout",
-            "front position (m)",
-            &["front_right", "front_left"],
-        ),
-        (
-            "heights",
-            "height (m)",
-            &["max_height", "corner_left_height", "corner_right_height"],
-        ),
+        ("energy", "energy (J/m)", &["kinetic_energy", "strain_energy"]),
+        ("runout", "front position (m)", &["front_right", "front_left"]),
+        ("heights", "height (m)", &["max_height", "corner_left_height", "corner_right_height"]),
     ];
     for (name, ylabel, cols) in groups {
         let mut cs = Vec::new();
         for (ri, run) in runs.iter().enumerate() {
-            let x = run
-                .series
-                .column("T")
-                .or_else(|| run.series.column("time"))
-                .unwrap_or_default();
+            let x = run.series.column("T").or_else(|| run.series.column("time")).unwrap_or_default();
             for (ci, col) in cols.iter().enumerate() {
                 if let Some(y) = run.series.column(col) {
                     cs.push(Curve {
@@ -197,14 +137,7 @@ pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, Stri
             continue;
         }
         let path = out.join(format!("{name}.png"));
-        curves(
-            &path,
-            &format!("{ylabel} against {}", runs[0].clock_name()),
-            runs[0].clock_name(),
-            ylabel,
-            &cs,
-            &[],
-        )?;
+        curves(&path, &format!("{ylabel} against {}", runs[0].clock_name()), runs[0].clock_name(), ylabel, &cs, &[])?;
         written.push(path);
     }
     Ok(written)

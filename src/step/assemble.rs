@@ -63,11 +63,7 @@ pub fn assemble(
     let start = &inp.located.start;
     let mut tasks = Vec::with_capacity(ne.div_ceil(CHUNK));
     {
-        let (mut rr, mut kk, mut tt) = (
-            &mut buf.local_r[..],
-            &mut buf.local_k[..],
-            &mut buf.trial[..],
-        );
+        let (mut rr, mut kk, mut tt) = (&mut buf.local_r[..], &mut buf.local_k[..], &mut buf.trial[..]);
         let mut e0 = 0;
         while e0 < ne {
             let e1 = (e0 + CHUNK).min(ne);
@@ -86,20 +82,15 @@ pub fn assemble(
         .into_par_iter()
         .map(|(e0, e1, r_c, k_c, t_c)| {
             let base = start[e0] as usize;
+            let mut r_rest = r_c;
+            let mut k_rest = k_c;
             for ei in e0..e1 {
-                let local = element(
-                    inp,
-                    ei,
-                    du,
-                    pi,
-                    tangent,
-                    &mut t_c[start[ei] as usize - base..start[ei + 1] as usize - base],
-                )?;
-                let off = ei - e0;
-                r_c[off * nd..(off + 1) * nd].copy_from_slice(&local.r[..nd]);
-                if tangent {
-                    k_c[off * nd * nd..(off + 1) * nd * nd].copy_from_slice(&local.k[..nd * nd]);
-                }
+                let (r_e, r_tail) = r_rest.split_at_mut(nd);
+                r_rest = r_tail;
+                let (k_e, k_tail) = k_rest.split_at_mut(if tangent { nd * nd } else { 0 });
+                k_rest = k_tail;
+                let local = Local { ndof: nd, r: r_e, k: k_e };
+                element(inp, ei, du, pi, tangent, local, &mut t_c[start[ei] as usize - base..start[ei + 1] as usize - base])?;
             }
             Ok(())
         })
@@ -141,8 +132,9 @@ fn element(
     du: &[[f64; 2]],
     pi: &[f64],
     tangent: bool,
+    mut local: Local<'_>,
     trial: &mut [TrialPoint],
-) -> Result<Local, Inverted> {
+) -> Result<(), Inverted> {
     let loc = inp.located;
     let e = loc.active[ei] as usize;
     let nodes = inp.mesh.element(e);
@@ -153,7 +145,6 @@ fn element(
         du_e[a] = du[nodes[a] as usize];
         pi_e[a] = pi[nodes[a] as usize];
     }
-    let mut local = Local::new(inp.scatter.ndof_e);
     debug_assert!(local.ndof <= MAX_LOCAL);
     let pts = &loc.order[loc.start[ei] as usize..loc.start[ei + 1] as usize];
     let ps = inp.particles;
@@ -168,23 +159,16 @@ fn element(
             volume0: ps.volume0[p],
             law: &inp.materials[ps.material[p] as usize].law,
         };
-        *slot = if inp.mixed {
-            mixed::add_point(&input, tangent, &mut local)?
-        } else {
-            irreducible::add_point(&input, tangent, &mut local)?
-        };
+        *slot =
+            if inp.mixed { mixed::add_point(&input, tangent, &mut local)? } else { irreducible::add_point(&input, tangent, &mut local)? };
     }
     if inp.mixed {
         let proj = pts.iter().map(|&p| {
             let p = p as usize;
             let g = inp.materials[ps.material[p] as usize].law.shear_modulus();
-            mixed::ProjectionPoint {
-                n: loc.shape[p].n,
-                weight: ps.volume0[p],
-                alpha: inp.stabilization / g,
-            }
+            mixed::ProjectionPoint { n: loc.shape[p].n, weight: ps.volume0[p], alpha: inp.stabilization / g }
         });
         mixed::add_stabilization(&mut local, nn, proj, &pi_e, tangent);
     }
-    Ok(local)
+    Ok(())
 }

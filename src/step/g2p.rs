@@ -2,7 +2,7 @@
 //!
 //! ```text
 //!   x_p += Σ N_I Δu_I,   a_p ← Σ N_I a_I,   v_p += Δt ((1 − γ) a_p,old + γ a_p,new)
-//!   F_p ← f F_p,   bᵉ, ε_p ← trial,   σ_p = τ / det F_p
+//!   F_p ← f F_p,   (bᵉ, ε_p) ← law.commit(f bᵉ fᵀ, response),   σ_p = τ / det F_p
 //! ```
 //!
 //! The velocity update is the incremental (FLIP-like) one of the Kratos implicit MPM; the grid
@@ -11,44 +11,55 @@
 use super::locate::Located;
 use super::time_scheme::Integrator;
 use crate::formulation::TrialPoint;
-use crate::grid::Mesh;
+use crate::material::ConstitutiveLaw;
+use crate::model::Model;
 use crate::particles::Particles;
+use crate::tensor::push;
+use rayon::prelude::*;
 
+/// `slot[p]`: the position of point p in the grouped order (where its trial state is).
 pub fn g2p(
-    mesh: &Mesh,
+    model: &Model,
     particles: &mut Particles,
     located: &Located,
+    slot: &[u32],
     trial: &[TrialPoint],
     du: &[[f64; 2]],
     a_nodal: &[[f64; 2]],
     integ: &Integrator,
 ) {
+    let mesh = &model.mesh;
     let nne = mesh.kind.nodes();
-    for (s, &p) in located.order.iter().enumerate() {
-        let p = p as usize;
-        let t = &trial[s];
-        let nodes = mesh.element(located.elem[p] as usize);
-        let n = &located.shape[p].n;
-        let mut d = [0.0; 2];
-        let mut acc = [0.0; 2];
-        for a in 0..nne {
-            let i = nodes[a] as usize;
-            for c in 0..2 {
-                d[c] += n[a] * du[i][c];
-                acc[c] += n[a] * a_nodal[i][c];
+    let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, .. } = particles;
+    let material = &*material;
+    (x, u, v, a, f, history, stress, mean_stress, regime).into_par_iter().enumerate().for_each(
+        |(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
+            let t = &trial[slot[p] as usize];
+            let nodes = mesh.element(located.elem[p] as usize);
+            let n = &located.shape[p].n;
+            let mut d = [0.0; 2];
+            let mut acc = [0.0; 2];
+            for k in 0..nne {
+                let i = nodes[k] as usize;
+                for c in 0..2 {
+                    d[c] += n[k] * du[i][c];
+                    acc[c] += n[k] * a_nodal[i][c];
+                }
             }
-        }
-        for c in 0..2 {
-            particles.x[p][c] += d[c];
-            particles.u[p][c] += d[c];
-            particles.v[p][c] = integ.velocity(particles.v[p][c], particles.a[p][c], acc[c]);
-            particles.a[p][c] = if integ.dynamic { acc[c] } else { 0.0 };
-        }
-        let f = t.f_inc * particles.f[p];
-        particles.f[p] = f;
-        particles.history[p] = t.history;
-        particles.stress[p] = t.tau / f.determinant();
-        particles.mean_stress[p] = t.mean;
-        particles.regime[p] = t.regime;
-    }
+            for c in 0..2 {
+                x[c] += d[c];
+                u[c] += d[c];
+                v[c] = integ.velocity(v[c], acc_p[c], acc[c]);
+                acc_p[c] = if integ.dynamic { acc[c] } else { 0.0 };
+            }
+            let f_new = t.f_inc * *f;
+            *f = f_new;
+            let be_trial = push(&t.f_inc, &h.be);
+            let law = &model.materials[material[p] as usize].law;
+            *h = law.commit(&be_trial, h, &t.response);
+            *st = t.response.tau / f_new.determinant();
+            *mean = t.mean;
+            *reg = t.response.regime as u8;
+        },
+    );
 }

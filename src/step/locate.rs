@@ -32,29 +32,19 @@ pub fn locate(mesh: &Mesh, x: &[[f64; 2]], out: &mut Located) -> Result<(), Outs
     let n = x.len();
     out.elem.resize(n, 0);
     out.shape.resize(n, Shape::default());
-    let found: Result<(), Outside> = out
-        .elem
-        .par_iter_mut()
-        .zip(out.shape.par_iter_mut())
-        .enumerate()
-        .try_for_each(|(p, (e, s))| match mesh.locate(x[p]) {
+    let found: Result<(), Outside> =
+        out.elem.par_iter_mut().zip(out.shape.par_iter_mut()).enumerate().try_for_each(|(p, (e, s))| match mesh.locate(x[p]) {
             Some((el, sh)) => {
                 *e = el;
                 *s = sh;
                 Ok(())
             }
-            None => Err(Outside {
-                particle: p,
-                x: x[p],
-            }),
+            None => Err(Outside { particle: p, x: x[p] }),
         });
     if found.is_err() {
         // Report the first point (in storage order) that left, whichever thread saw one first.
         let p = (0..n).find(|&p| mesh.locate(x[p]).is_none()).unwrap_or(0);
-        return Err(Outside {
-            particle: p,
-            x: x[p],
-        });
+        return Err(Outside { particle: p, x: x[p] });
     }
     let ne = mesh.n_elements();
     let mut count = vec![0u32; ne + 1];

@@ -29,6 +29,7 @@ use assemble::{AssemblyBuffers, AssemblyInput};
 use locate::Located;
 use newton::{Equation, NewtonInput, NewtonWork};
 use p2g::NodalFields;
+use std::sync::Arc;
 use std::time::Instant;
 use time_scheme::Integrator;
 
@@ -97,7 +98,7 @@ pub struct StepReport {
 struct System {
     active: Vec<u32>,
     dofs: DofMap,
-    pattern: Pattern,
+    pattern: Arc<Pattern>,
     scatter: Scatter,
     eq: Vec<Equation>,
 }
@@ -114,6 +115,9 @@ pub struct Stepper {
     du: Vec<[f64; 2]>,
     pi: Vec<f64>,
     a_new: Vec<[f64; 2]>,
+    slot: Vec<u32>,
+    /// Nodes whose pressure in `pi` is a converged solution of the last step.
+    pi_active: Vec<bool>,
 }
 
 impl Stepper {
@@ -129,6 +133,8 @@ impl Stepper {
             du: Vec::new(),
             pi: Vec::new(),
             a_new: Vec::new(),
+            slot: Vec::new(),
+            pi_active: Vec::new(),
         }
     }
 
@@ -143,49 +149,25 @@ impl Stepper {
     }
 
     /// Advance by dt. On error the particles are unchanged.
-    pub fn step(
-        &mut self,
-        model: &Model,
-        particles: &mut Particles,
-        dt: f64,
-    ) -> Result<StepReport, StepError> {
+    pub fn step(&mut self, model: &Model, particles: &mut Particles, dt: f64) -> Result<StepReport, StepError> {
         let mesh = &model.mesh;
         let mixed = self.settings.formulation == Formulation::Mixed;
         let mut times = PhaseTimes::default();
 
         let t = Instant::now();
-        locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| {
-            StepError::OutsideGrid {
-                particle: o.particle,
-                x: o.x,
-            }
-        })?;
+        locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| StepError::OutsideGrid { particle: o.particle, x: o.x })?;
         times.locate = t.elapsed().as_secs_f64();
 
         let t = Instant::now();
-        p2g::p2g(
-            mesh,
-            particles,
-            &self.located,
-            model.gravity,
-            &model.fixed,
-            &mut self.nodal,
-        );
+        p2g::p2g(mesh, particles, &self.located, model.gravity, &model.fixed, &mut self.nodal);
         times.p2g = t.elapsed().as_secs_f64();
 
         let t = Instant::now();
         let ndn = if mixed { 3 } else { 2 };
         let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
-        let reuse = self
-            .system
-            .as_ref()
-            .is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
+        let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
-            let elements = self
-                .located
-                .active
-                .iter()
-                .map(|&e| mesh.element(e as usize));
+            let elements = self.located.active.iter().map(|&e| mesh.element(e as usize));
             let (pattern, scatter) = Pattern::build(elements, mesh.kind.nodes(), &dofs);
             let mut eq = vec![(0u32, 0u8); dofs.n_free];
             for node in 0..mesh.n_nodes() {
@@ -196,13 +178,7 @@ impl Stepper {
                     }
                 }
             }
-            self.system = Some(System {
-                active: self.located.active.clone(),
-                dofs,
-                pattern,
-                scatter,
-                eq,
-            });
+            self.system = Some(System { active: self.located.active.clone(), dofs, pattern: Arc::new(pattern), scatter, eq });
         }
         let system = self.system.as_ref().unwrap();
         times.equations = t.elapsed().as_secs_f64();
@@ -217,8 +193,18 @@ impl Stepper {
                 self.du[node][c] = integ.predictor(self.nodal.v[node][c], self.nodal.a[node][c]);
             }
         }
-        self.pi.clear();
-        self.pi.extend_from_slice(&self.nodal.pi);
+        // Mixed: start the nodal pressures from the last step's solution where the node was
+        // active then (the grid does not move), else from the projection of the points' values.
+        // Only the Newton starting point changes, not the converged solution.
+        let warm = self.pi.len() == nn && self.pi_active.len() == nn;
+        for i in 0..nn {
+            if !(warm && self.pi_active[i] && self.nodal.active[i]) {
+                if self.pi.len() < nn {
+                    self.pi.resize(nn, 0.0);
+                }
+                self.pi[i] = self.nodal.pi[i];
+            }
+        }
 
         let symmetric = !mixed && model.materials.iter().all(|m| m.law.symmetric_tangent());
         let input = NewtonInput {
@@ -239,14 +225,16 @@ impl Stepper {
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
         };
-        let report = newton::solve(
-            &input,
-            self.solver.as_mut(),
-            &mut self.buffers,
-            &mut self.work,
-            &mut self.du,
-            &mut self.pi,
-        )?;
+        let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
+        let report = match report {
+            Ok(r) => r,
+            Err(e) => {
+                self.pi_active.clear();
+                return Err(e);
+            }
+        };
+        self.pi_active.clear();
+        self.pi_active.extend_from_slice(&self.nodal.active);
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;
 
@@ -256,22 +244,15 @@ impl Stepper {
         for &(node, c) in &system.eq {
             let (node, c) = (node as usize, c as usize);
             if c < 2 {
-                self.a_new[node][c] = integ.acceleration(
-                    self.du[node][c],
-                    self.nodal.v[node][c],
-                    self.nodal.a[node][c],
-                );
+                self.a_new[node][c] = integ.acceleration(self.du[node][c], self.nodal.v[node][c], self.nodal.a[node][c]);
             }
         }
-        g2p::g2p(
-            mesh,
-            particles,
-            &self.located,
-            &self.buffers.trial,
-            &self.du,
-            &self.a_new,
-            &integ,
-        );
+        self.slot.clear();
+        self.slot.resize(particles.len(), 0);
+        for (s, &p) in self.located.order.iter().enumerate() {
+            self.slot[p as usize] = s as u32;
+        }
+        g2p::g2p(model, particles, &self.located, &self.slot, &self.buffers.trial, &self.du, &self.a_new, &integ);
         times.g2p = t.elapsed().as_secs_f64();
 
         Ok(StepReport {

@@ -9,6 +9,14 @@
 //! of ‖f_int‖, ‖f_ext‖ and ‖inertia‖ at the first iterate; the pressure residual is made a force
 //! (× K_max/h) and meets the same test. The first iterate is the constant-acceleration predictor
 //! Δu = Δt v_n + ½ Δt² a_n.
+//!
+//! Tangent reuse (`adaptive`, the default): the tangent is assembled and factored at the first
+//! iterate; later iterates assemble only the residual and keep that factorisation as long as each
+//! iteration cuts the residual by at least [`REUSE_RATIO`]. When one does not, the same iterate is
+//! assembled again with its tangent, and the step goes on as full Newton — so the iterates are
+//! exactly those of full Newton whenever reuse would slow it down. At small Δt the tangent is
+//! dominated by M/(β Δt²) and barely changes within a step: a step then costs one tangent and one
+//! or two residuals instead of a tangent per iterate. `full` assembles the tangent every time.
 
 use super::StepError;
 use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
@@ -16,14 +24,18 @@ use super::p2g::NodalFields;
 use super::settings::StepSettings;
 use super::time_scheme::Integrator;
 use crate::linalg::{LinearSolver, Pattern, SystemMatrix};
+use std::sync::Arc;
 use std::time::Instant;
+
+/// Residual reduction per iteration below which the factored tangent is kept.
+pub const REUSE_RATIO: f64 = 0.05;
 
 /// Free equation → (node, component); component 2 is the pressure.
 pub type Equation = (u32, u8);
 
 pub struct NewtonInput<'a> {
     pub asm: AssemblyInput<'a>,
-    pub pattern: &'a Pattern,
+    pub pattern: &'a Arc<Pattern>,
     pub eq: &'a [Equation],
     pub nodal: &'a NodalFields,
     pub integ: &'a Integrator,
@@ -42,6 +54,8 @@ pub struct NewtonReport {
     /// Force scale F of the step.
     pub force_scale: f64,
     pub linear_iterations: usize,
+    /// Tangents assembled and factored.
+    pub tangents: usize,
     pub analysed: bool,
     pub assemble_s: f64,
     pub solve_s: f64,
@@ -73,14 +87,14 @@ pub fn solve(
     let mut rep = NewtonReport::default();
     let nodal = inp.nodal;
     let mut scale = 0.0f64;
-    for it in 0..=s.max_iterations {
+    let mut reuse = s.reuse_tangent;
+    let mut prev = f64::INFINITY;
+    let mut it = 0;
+    let mut tangent = true;
+    loop {
         let t0 = Instant::now();
-        assemble(&inp.asm, du, pi, true, buf, &mut work.r, &mut work.values).map_err(|e| {
-            StepError::Inverted {
-                iteration: it,
-                det: e.det,
-            }
-        })?;
+        assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values)
+            .map_err(|e| StepError::Inverted { iteration: it, det: e.det })?;
         let (mut fi, mut fe, mut fm, mut res) = (0.0, 0.0, 0.0, 0.0);
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             let (node, c) = (node as usize, c as usize);
@@ -88,11 +102,11 @@ pub fn solve(
                 let m = nodal.mass[node];
                 let f_int = work.r[g];
                 let f_ext = nodal.f_ext[node][c];
-                let inertia = inp
-                    .integ
-                    .inertia(m, du[node][c], nodal.v[node][c], nodal.a[node][c]);
+                let inertia = inp.integ.inertia(m, du[node][c], nodal.v[node][c], nodal.a[node][c]);
                 work.r[g] = f_int - f_ext + inertia;
-                work.values[inp.pattern.diag[g]] += inp.integ.inertia_stiffness(m);
+                if tangent {
+                    work.values[inp.pattern.diag[g]] += inp.integ.inertia_stiffness(m);
+                }
                 fi += f_int * f_int;
                 fe += f_ext * f_ext;
                 fm += inertia * inertia;
@@ -103,43 +117,42 @@ pub fn solve(
         }
         rep.assemble_s += t0.elapsed().as_secs_f64();
         let res = res.sqrt();
-        if it == 0 {
+        if it == 0 && tangent {
             scale = fi.sqrt().max(fe.sqrt()).max(fm.sqrt());
             rep.force_scale = scale;
+        }
+        let converged = res <= (s.rel_tol * scale).max(s.abs_tol);
+        if !tangent && !converged && res > REUSE_RATIO * prev && res.is_finite() {
+            // Reuse is not paying off: assemble this iterate again with its tangent.
+            reuse = false;
+            tangent = true;
+            continue;
         }
         let rel = res / scale.max(f64::MIN_POSITIVE);
         rep.residuals.push(rel);
         if s.verbose {
-            eprintln!("    newton {it:2}: |r| = {res:.4e}  |r|/F = {rel:.4e}");
+            eprintln!("    newton {it:2}: |r| = {res:.4e}  |r|/F = {rel:.4e}{}", if tangent { "  (tangent)" } else { "" });
         }
         if !res.is_finite() || (it > 0 && res > 1e8 * scale.max(s.abs_tol)) {
-            return Err(StepError::Diverged {
-                iteration: it,
-                residual: res,
-            });
+            return Err(StepError::Diverged { iteration: it, residual: res });
         }
-        if res <= (s.rel_tol * scale).max(s.abs_tol) {
+        if converged {
             rep.iterations = it;
             return Ok(rep);
         }
         if it == s.max_iterations {
             break;
         }
+        prev = res;
         let t1 = Instant::now();
+        if tangent {
+            let a = SystemMatrix { pattern: inp.pattern, values: &work.values, symmetric: inp.symmetric };
+            rep.analysed |= solver.factor(a).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
+            rep.tangents += 1;
+        }
         work.rhs.iter_mut().zip(&work.r).for_each(|(b, r)| *b = -r);
-        let a = SystemMatrix {
-            pattern: inp.pattern,
-            values: &work.values,
-            symmetric: inp.symmetric,
-        };
-        let stats = solver
-            .solve(a, &work.rhs, &mut work.delta)
-            .map_err(|e| StepError::Linear {
-                iteration: it,
-                message: e.to_string(),
-            })?;
+        let stats = solver.solve(&work.rhs, &mut work.delta).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
         rep.linear_iterations += stats.iterations;
-        rep.analysed |= stats.analysed;
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             if c < 2 {
                 du[node as usize][c as usize] += work.delta[g];
@@ -148,9 +161,8 @@ pub fn solve(
             }
         }
         rep.solve_s += t1.elapsed().as_secs_f64();
+        it += 1;
+        tangent = !reuse;
     }
-    Err(StepError::NotConverged {
-        iterations: s.max_iterations,
-        residual: *rep.residuals.last().unwrap_or(&f64::NAN),
-    })
+    Err(StepError::NotConverged { iterations: s.max_iterations, residual: *rep.residuals.last().unwrap_or(&f64::NAN) })
 }

@@ -28,14 +28,7 @@ pub struct NodalFields {
 /// Relative mass below which a node is treated as empty.
 const EMPTY_NODE: f64 = 1e-10;
 
-pub fn p2g(
-    mesh: &Mesh,
-    particles: &Particles,
-    located: &Located,
-    gravity: [f64; 2],
-    fixed: &[[bool; 2]],
-    out: &mut NodalFields,
-) {
+pub fn p2g(mesh: &Mesh, particles: &Particles, located: &Located, gravity: [f64; 2], fixed: &[[bool; 2]], out: &mut NodalFields) {
     let nn = mesh.n_nodes();
     let reset = |v: &mut Vec<[f64; 2]>| {
         v.clear();

@@ -35,6 +35,8 @@ pub struct StepSettings {
     /// PPP stabilisation factor: α = stabilization / G.
     pub stabilization: f64,
     pub linear_solver: LinearSolverKind,
+    /// Reuse the factored tangent while Newton converges fast (see [`super::newton`]).
+    pub reuse_tangent: bool,
     /// Print every Newton iteration.
     pub verbose: bool,
 }
@@ -48,7 +50,8 @@ impl Default for StepSettings {
             rel_tol: 1e-6,
             abs_tol: 1e-9,
             stabilization: 1.0,
-            linear_solver: LinearSolverKind::Direct,
+            linear_solver: LinearSolverKind::Auto,
+            reuse_tangent: true,
             verbose: false,
         }
     }

@@ -30,68 +30,38 @@ impl Integrator {
     pub fn new(scheme: TimeScheme, dt: f64) -> Self {
         let (beta, gamma, alpha_m, dynamic) = match scheme {
             TimeScheme::Newmark => (0.25, 0.5, 0.0, true),
-            TimeScheme::Bossak { alpha_m } => {
-                (0.25 * (1.0 - alpha_m).powi(2), 0.5 - alpha_m, alpha_m, true)
-            }
+            TimeScheme::Bossak { alpha_m } => (0.25 * (1.0 - alpha_m).powi(2), 0.5 - alpha_m, alpha_m, true),
             TimeScheme::QuasiStatic => (0.25, 0.5, 0.0, false),
         };
-        Self {
-            dt,
-            beta,
-            gamma,
-            alpha_m,
-            dynamic,
-            c0: 1.0 / (beta * dt * dt),
-            c1: (0.5 - beta) / beta,
-        }
+        Self { dt, beta, gamma, alpha_m, dynamic, c0: 1.0 / (beta * dt * dt), c1: (0.5 - beta) / beta }
     }
 
     /// Constant-acceleration predictor for Δu (so that a_{n+1} = a_n initially).
     #[inline]
     pub fn predictor(&self, v: f64, a: f64) -> f64 {
-        if self.dynamic {
-            self.dt * v + 0.5 * self.dt * self.dt * a
-        } else {
-            0.0
-        }
+        if self.dynamic { self.dt * v + 0.5 * self.dt * self.dt * a } else { 0.0 }
     }
 
     #[inline]
     pub fn acceleration(&self, du: f64, v: f64, a: f64) -> f64 {
-        if self.dynamic {
-            self.c0 * (du - self.dt * v) - self.c1 * a
-        } else {
-            0.0
-        }
+        if self.dynamic { self.c0 * (du - self.dt * v) - self.c1 * a } else { 0.0 }
     }
 
     /// Inertia force of a nodal mass m.
     #[inline]
     pub fn inertia(&self, m: f64, du: f64, v: f64, a: f64) -> f64 {
-        if self.dynamic {
-            m * ((1.0 - self.alpha_m) * self.acceleration(du, v, a) + self.alpha_m * a)
-        } else {
-            0.0
-        }
+        if self.dynamic { m * ((1.0 - self.alpha_m) * self.acceleration(du, v, a) + self.alpha_m * a) } else { 0.0 }
     }
 
     /// ∂inertia/∂Δu.
     #[inline]
     pub fn inertia_stiffness(&self, m: f64) -> f64 {
-        if self.dynamic {
-            m * (1.0 - self.alpha_m) * self.c0
-        } else {
-            0.0
-        }
+        if self.dynamic { m * (1.0 - self.alpha_m) * self.c0 } else { 0.0 }
     }
 
     #[inline]
     pub fn velocity(&self, v: f64, a_old: f64, a_new: f64) -> f64 {
-        if self.dynamic {
-            v + self.dt * ((1.0 - self.gamma) * a_old + self.gamma * a_new)
-        } else {
-            0.0
-        }
+        if self.dynamic { v + self.dt * ((1.0 - self.gamma) * a_old + self.gamma * a_new) } else { 0.0 }
     }
 }
 

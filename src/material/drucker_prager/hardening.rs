@@ -14,10 +14,7 @@ pub struct LinearHardening {
 
 impl LinearHardening {
     pub fn perfect(kappa0: f64) -> Self {
-        Self {
-            kappa0,
-            modulus: 0.0,
-        }
+        Self { kappa0, modulus: 0.0 }
     }
 
     #[inline]
@@ -28,10 +25,6 @@ impl LinearHardening {
     /// dκ/dε_p at ε_p (zero once a softening material has reached κ = 0).
     #[inline]
     pub fn slope(&self, eps_p: f64) -> f64 {
-        if self.modulus < 0.0 && self.kappa0 + self.modulus * eps_p <= 0.0 {
-            0.0
-        } else {
-            self.modulus
-        }
+        if self.modulus < 0.0 && self.kappa0 + self.modulus * eps_p <= 0.0 { 0.0 } else { self.modulus }
     }
 }

@@ -20,7 +20,8 @@ pub use return_mapping::{Branch, Cone, ReturnState};
 pub use yield_criterion::{DruckerPragerYield, cone_coefficient};
 
 use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
-use crate::tensor::{Mat3, ScalarTangent, Tangent, basis, eye};
+use crate::material::neo_hookean::ElasticTrialDerivative;
+use crate::tensor::{Mat3, ScalarTangent, Tangent, dev, eye};
 
 /// Drucker-Prager elastoplastic law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,56 +46,40 @@ impl DruckerPrager {
     }
 
     fn cone(&self) -> Cone<'_> {
-        Cone {
-            elastic: &self.elastic,
-            yield_criterion: &self.yield_criterion,
-            hardening: &self.hardening,
-            dilatancy: self.dilatancy,
-        }
+        Cone { elastic: &self.elastic, yield_criterion: &self.yield_criterion, hardening: &self.hardening, dilatancy: self.dilatancy }
     }
 
-    fn response(&self, be_trial: &Mat3, history: &History, st: &ReturnState) -> Response {
-        let pi = if st.mixed { None } else { Some(st.pi_law) };
-        let (be, eps_p) = self.cone().committed(be_trial, history.eps_p, st);
+    fn response(&self, st: &ReturnState) -> Response {
+        let pi = if st.mixed { 0.0 } else { st.pi_law };
         let regime = match (st.branch, st.capped) {
             (Branch::Apex, _) | (_, true) => Regime::Apex,
             (Branch::Cone, false) => Regime::Plastic,
             (Branch::Elastic, false) => Regime::Elastic,
         };
-        Response {
-            tau: st.s + eye() * pi.unwrap_or(0.0),
-            pi_law: st.pi_law,
-            history: History { be, eps_p },
-            regime,
-        }
+        Response { tau: st.s + eye() * pi, pi_law: st.pi_law, dgamma: st.dgamma, regime }
     }
 }
 
 impl ConstitutiveLaw for DruckerPrager {
     fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
         let st = self.cone().return_map(be_trial, history.eps_p, pressure);
-        let mut r = self.response(be_trial, history, &st);
+        let mut r = self.response(&st);
         if let Some(p) = pressure {
             r.tau += eye() * p;
         }
         r
     }
 
-    fn update_with_tangent(
-        &self,
-        be_trial: &Mat3,
-        history: &History,
-        pressure: Option<f64>,
-        dim: usize,
-    ) -> (Response, PointTangent) {
+    fn update_with_tangent(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dim: usize) -> (Response, PointTangent) {
         let cone = self.cone();
         let st = cone.return_map(be_trial, history.eps_p, pressure);
-        let mut r = self.response(be_trial, history, &st);
+        let mut r = self.response(&st);
         let mut dtau = Tangent::zeros();
         let mut dpi_law = ScalarTangent::default();
         for k in 0..dim {
             for l in 0..dim {
-                let (ds, dpi) = cone.linearise(&st, &basis(k, l), 0.0);
+                let d = self.elastic.trial_derivative_basis(&st.trial, k, l);
+                let (ds, dpi) = cone.linearise(&st, &d, 0.0);
                 dtau.d[k][l] = if st.mixed { ds } else { ds + eye() * dpi };
                 dpi_law.d[k][l] = dpi;
             }
@@ -102,22 +87,19 @@ impl ConstitutiveLaw for DruckerPrager {
         let (dtau_dp, dpi_law_dp) = match pressure {
             Some(p) => {
                 r.tau += eye() * p;
-                let (ds, dpi) = cone.linearise(&st, &Mat3::zeros(), 1.0);
+                let none = ElasticTrialDerivative { dtheta: 0.0, ds: Mat3::zeros(), dmu_bar: 0.0 };
+                let (ds, dpi) = cone.linearise(&st, &none, 1.0);
                 (ds + eye(), dpi)
             }
             None => (Mat3::zeros(), 0.0),
         };
-        (
-            r,
-            PointTangent {
-                dtau,
-                dpi_law,
-                dtau_dp,
-                dpi_law_dp,
-            },
-        )
+        (r, PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp })
     }
 
+    fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
+        let (be, eps_p) = self.cone().committed(be_trial, history.eps_p, &dev(&r.tau), r.pi_law, r.dgamma, r.regime == Regime::Elastic);
+        History { be, eps_p }
+    }
     fn bulk_modulus(&self) -> f64 {
         self.elastic.bulk
     }

@@ -45,7 +45,7 @@
 //! tangent unsymmetric.
 
 use super::{DruckerPragerYield, LinearHardening};
-use crate::material::neo_hookean::{ElasticTrial, NeoHookean};
+use crate::material::neo_hookean::{ElasticTrial, ElasticTrialDerivative, NeoHookean};
 use crate::tensor::{Mat3, ddot, eye, norm};
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
@@ -99,11 +99,7 @@ impl Cone<'_> {
         let mu = self.yield_criterion.mu;
         let trial = self.elastic.trial(be_trial);
         let s_tr_norm = norm(&trial.s);
-        let n = if s_tr_norm > 0.0 {
-            trial.s / s_tr_norm
-        } else {
-            Mat3::zeros()
-        };
+        let n = if s_tr_norm > 0.0 { trial.s / s_tr_norm } else { Mat3::zeros() };
         let mixed = pressure.is_some();
         let pi_yield = pressure.unwrap_or(k * trial.theta);
         let kappa_n = self.hardening.kappa(eps_p);
@@ -124,11 +120,7 @@ impl Cone<'_> {
             mixed,
         };
         if f_tr > 0.0 {
-            let c_v = if mixed {
-                0.0
-            } else {
-                3.0 * k * mu * self.dilatancy
-            };
+            let c_v = if mixed { 0.0 } else { 3.0 * k * mu * self.dilatancy };
             let h = 2.0 / SQRT3 * self.hardening.slope(eps_p);
             let mut denom = 2.0 * trial.mu_bar + c_v + h;
             let mut dgamma = f_tr / denom;
@@ -159,31 +151,24 @@ impl Cone<'_> {
         st
     }
 
-    /// Directional derivative (δs, δπ_law) along l and, for the mixed form, δπ_h.
-    pub fn linearise(&self, st: &ReturnState, l: &Mat3, dpi_h: f64) -> (Mat3, f64) {
+    /// Directional derivative (δs, δπ_law) from the trial's derivative `d` along some direction
+    /// and, for the mixed form, δπ_h.
+    pub fn linearise(&self, st: &ReturnState, d: &ElasticTrialDerivative, dpi_h: f64) -> (Mat3, f64) {
         let k = self.elastic.bulk;
-        let d = self.elastic.trial_derivative(&st.trial, l);
         let dpi = if st.mixed { dpi_h } else { k * d.dtheta };
         let mu_bar = st.trial.mu_bar;
         let (ds, ddgamma) = match st.branch {
             Branch::Elastic => (d.ds, 0.0),
             Branch::Cone => {
                 let nds = ddot(&st.n, &d.ds);
-                let ddg = (nds + SQRT3 * self.yield_criterion.mu * dpi
-                    - 2.0 * st.dgamma * d.dmu_bar)
-                    / st.denom;
+                let ddg = (nds + SQRT3 * self.yield_criterion.mu * dpi - 2.0 * st.dgamma * d.dmu_bar) / st.denom;
                 let dn = (d.ds - st.n * nds) / st.s_tr_norm;
-                let ds = d.ds
-                    - st.n * (2.0 * (d.dmu_bar * st.dgamma + mu_bar * ddg))
-                    - dn * (2.0 * mu_bar * st.dgamma);
+                let ds = d.ds - st.n * (2.0 * (d.dmu_bar * st.dgamma + mu_bar * ddg)) - dn * (2.0 * mu_bar * st.dgamma);
                 (ds, ddg)
             }
             Branch::Apex => {
                 let nds = ddot(&st.n, &d.ds);
-                (
-                    Mat3::zeros(),
-                    (nds - 2.0 * st.dgamma * d.dmu_bar) / (2.0 * mu_bar),
-                )
+                (Mat3::zeros(), (nds - 2.0 * st.dgamma * d.dmu_bar) / (2.0 * mu_bar))
             }
         };
         let dtheta = d.dtheta - SQRT3 * self.dilatancy * ddgamma;
@@ -191,15 +176,16 @@ impl Cone<'_> {
         (ds, dpi_law)
     }
 
-    /// Elastic left Cauchy-Green tensor and plastic strain to commit after the return.
-    pub fn committed(&self, be_trial: &Mat3, eps_p: f64, st: &ReturnState) -> (Mat3, f64) {
-        let eps_new = eps_p + SQRT2_3 * st.dgamma;
-        if st.branch == Branch::Elastic && !st.capped {
+    /// Elastic left Cauchy-Green tensor and plastic strain to commit after an accepted return:
+    /// from the returned deviator s (= dev τ), the law's mean stress π_law and Δγ.
+    pub fn committed(&self, be_trial: &Mat3, eps_p: f64, s: &Mat3, pi_law: f64, dgamma: f64, elastic: bool) -> (Mat3, f64) {
+        let eps_new = eps_p + SQRT2_3 * dgamma;
+        if elastic {
             return (*be_trial, eps_new);
         }
-        let shat = st.s / self.elastic.shear;
-        let bbar = shat + eye() * unit_determinant_shift(&shat, st.trial.bbar.trace() / 3.0);
-        let theta = st.pi_law / self.elastic.bulk;
+        let shat = s / self.elastic.shear;
+        let bbar = shat + eye() * unit_determinant_shift(&shat, 1.0);
+        let theta = pi_law / self.elastic.bulk;
         (bbar * (2.0 / 3.0 * theta).exp(), eps_new)
     }
 }

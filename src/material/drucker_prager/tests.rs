@@ -1,4 +1,5 @@
 use super::*;
+use crate::material::Response;
 use crate::material::testing::tangent_error;
 use crate::tensor::{dev, norm, plane, push};
 use proptest::prelude::*;
@@ -20,18 +21,16 @@ fn b_of(f: [[f64; 2]; 2]) -> Mat3 {
 
 /// Size of the terms of f, for relative tolerances.
 fn f_scale(dp: &DruckerPrager, tau: &Mat3, kappa: f64) -> f64 {
-    norm(&dev(tau))
-        + 3f64.sqrt() * dp.yield_criterion.mu * (tau.trace() / 3.0).abs()
-        + 2f64.sqrt() * kappa
-        + 1e-3
+    norm(&dev(tau)) + 3f64.sqrt() * dp.yield_criterion.mu * (tau.trace() / 3.0).abs() + 2f64.sqrt() * kappa + 1e-3
+}
+
+/// History after accepting the update r at trial state be from hist.
+fn committed(dp: &DruckerPrager, be: &Mat3, hist: &History, r: &Response) -> History {
+    dp.commit(be, hist, r)
 }
 
 fn yield_value(dp: &DruckerPrager, tau: &Mat3, eps_p: f64) -> f64 {
-    dp.yield_criterion.value(
-        norm(&dev(tau)),
-        tau.trace() / 3.0,
-        dp.hardening.kappa(eps_p),
-    )
+    dp.yield_criterion.value(norm(&dev(tau)), tau.trace() / 3.0, dp.hardening.kappa(eps_p))
 }
 
 proptest! {
@@ -52,7 +51,7 @@ proptest! {
         let hist = History { be: eye(), eps_p };
         let r = dp.update(&be, &hist, None);
         prop_assert!(r.tau.iter().all(|v| v.is_finite()));
-        let f = yield_value(&dp, &r.tau, r.history.eps_p);
+        let f = yield_value(&dp, &r.tau, committed(&dp, &be, &hist, &r).eps_p);
         let scale = f_scale(&dp, &r.tau, kappa);
         match r.regime {
             Regime::Plastic => prop_assert!(f.abs() <= 1e-10 * scale, "plastic f = {f}, scale {scale}"),
@@ -79,7 +78,7 @@ proptest! {
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
         let r = dp.update(&be, &History::virgin(), Some(pi));
         prop_assert!((r.tau.trace() / 3.0 - pi).abs() <= 1e-9 * pi.abs().max(1.0));
-        let f = yield_value(&dp, &r.tau, r.history.eps_p);
+        let f = yield_value(&dp, &r.tau, committed(&dp, &be, &History::virgin(), &r).eps_p);
         let scale = f_scale(&dp, &r.tau, kappa);
         if r.regime == Regime::Plastic {
             prop_assert!(f.abs() <= 1e-10 * scale, "f = {f}");
@@ -99,10 +98,11 @@ proptest! {
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
         let r = dp.update(&be, &History::virgin(), None);
         if r.regime == Regime::Plastic {
-            let rel = (r.history.be.determinant() / be.determinant() - 1.0).abs();
+            let h = committed(&dp, &be, &History::virgin(), &r);
+            let rel = (h.be.determinant() / be.determinant() - 1.0).abs();
             prop_assert!(rel < 1e-12, "det bᵉ changed by {rel}");
             // The stored deviator reproduces the returned stress.
-            let s_again = dp.elastic.trial(&r.history.be).s;
+            let s_again = dp.elastic.trial(&h.be).s;
             prop_assert!(norm(&(s_again - dev(&r.tau))) < 1e-9 * norm(&r.tau));
         }
     }
@@ -131,42 +131,12 @@ proptest! {
 /// A state inside each branch (away from the non-smooth set where no derivative exists).
 fn regime_states() -> Vec<(&'static str, Mat3, Option<f64>, Regime)> {
     vec![
-        (
-            "elastic",
-            b_of([[0.99, 0.001], [0.0, 0.98]]),
-            None,
-            Regime::Elastic,
-        ),
-        (
-            "cone",
-            b_of([[0.99, 0.15], [0.02, 0.97]]),
-            None,
-            Regime::Plastic,
-        ),
-        (
-            "apex",
-            b_of([[1.02, 0.05], [0.0, 1.01]]),
-            None,
-            Regime::Apex,
-        ),
-        (
-            "mixed elastic",
-            b_of([[0.99, 0.001], [0.0, 0.98]]),
-            Some(-3e3),
-            Regime::Elastic,
-        ),
-        (
-            "mixed cone",
-            b_of([[0.99, 0.15], [0.02, 0.97]]),
-            Some(-2e3),
-            Regime::Plastic,
-        ),
-        (
-            "mixed apex",
-            b_of([[0.99, 0.15], [0.02, 0.97]]),
-            Some(500.0),
-            Regime::Apex,
-        ),
+        ("elastic", b_of([[0.99, 0.001], [0.0, 0.98]]), None, Regime::Elastic),
+        ("cone", b_of([[0.99, 0.15], [0.02, 0.97]]), None, Regime::Plastic),
+        ("apex", b_of([[1.02, 0.05], [0.0, 1.01]]), None, Regime::Apex),
+        ("mixed elastic", b_of([[0.99, 0.001], [0.0, 0.98]]), Some(-3e3), Regime::Elastic),
+        ("mixed cone", b_of([[0.99, 0.15], [0.02, 0.97]]), Some(-2e3), Regime::Plastic),
+        ("mixed apex", b_of([[0.99, 0.15], [0.02, 0.97]]), Some(500.0), Regime::Apex),
     ]
 }
 
@@ -182,20 +152,13 @@ fn tangent_matches_central_differences_in_every_regime() {
     ];
     for (lname, dp) in laws {
         for (name, be, p, regime) in regime_states() {
-            let hist = History {
-                be: eye(),
-                eps_p: 0.02,
-            };
+            let hist = History { be: eye(), eps_p: 0.02 };
             let r = dp.update(&be, &hist, p);
             if lname == "seed" {
                 assert_eq!(r.regime, regime, "{name}: unexpected regime");
             }
             let e = tangent_error(&dp, &be, &hist, p, 2);
-            assert!(
-                e < 1e-6,
-                "{lname}/{name} ({:?}): tangent error {e}",
-                r.regime
-            );
+            assert!(e < 1e-6, "{lname}/{name} ({:?}): tangent error {e}", r.regime);
         }
     }
 }
@@ -209,11 +172,12 @@ fn cohesionless_tension_is_stress_free() {
     let r = dp.update(&be, &History::virgin(), None);
     assert_eq!(r.regime, Regime::Apex);
     assert!(norm(&r.tau) < 1e-12, "τ = {}", r.tau);
-    assert!((r.history.be.determinant() - 1.0).abs() < 1e-12);
-    assert!(r.history.eps_p > 0.0);
+    let h = committed(&dp, &be, &History::virgin(), &r);
+    assert!((h.be.determinant() - 1.0).abs() < 1e-12);
+    assert!(h.eps_p > 0.0);
     // Re-compressing from that state is elastic until the cone is reached again.
     let f = plane([[1.0, 0.0], [0.0, 0.99]]);
-    let r2 = dp.update(&push(&f, &r.history.be), &r.history, None);
+    let r2 = dp.update(&push(&f, &h.be), &h, None);
     assert!(r2.tau.trace() < 0.0);
 }
 
@@ -236,8 +200,9 @@ fn simple_shear_reaches_the_limit_stress() {
         let dgamma = 2e-3;
         for _ in 0..1500 {
             let f = plane([[1.0, dgamma], [0.0, 1.0]]);
-            let r = dp.update(&push(&f, &hist.be), &hist, None);
-            hist = r.history;
+            let be_tr = push(&f, &hist.be);
+            let r = dp.update(&be_tr, &hist, None);
+            hist = committed(&dp, &be_tr, &hist, &r);
             tau = r.tau;
             be = hist.be;
         }
@@ -245,15 +210,8 @@ fn simple_shear_reaches_the_limit_stress() {
         let expected = kappa - (1.5f64).sqrt() * dp.yield_criterion.mu * pi;
         let rel = (tau[(0, 1)] - expected).abs() / expected;
         let tol = 2.0 * (expected / dp.elastic.shear).powi(2);
-        assert!(
-            rel < tol,
-            "κ = {kappa}: τ12 = {} vs {expected} (rel {rel:.2e} > {tol:.2e})",
-            tau[(0, 1)]
-        );
-        assert!(
-            (tau.trace() / 3.0 - pi).abs() < 1e-9 * pi.abs(),
-            "mean stress drifted"
-        );
+        assert!(rel < tol, "κ = {kappa}: τ12 = {} vs {expected} (rel {rel:.2e} > {tol:.2e})", tau[(0, 1)]);
+        assert!((tau.trace() / 3.0 - pi).abs() < 1e-9 * pi.abs(), "mean stress drifted");
         assert!((be.determinant().sqrt() - lambda).abs() < 1e-12);
     }
 }

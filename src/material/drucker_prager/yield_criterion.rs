@@ -19,9 +19,7 @@ pub struct DruckerPragerYield {
 impl DruckerPragerYield {
     /// From the internal friction angle φ in radians.
     pub fn from_friction_angle(phi: f64) -> Self {
-        Self {
-            mu: cone_coefficient(phi),
-        }
+        Self { mu: cone_coefficient(phi) }
     }
 
     /// f(‖s‖, π, κ).
@@ -33,11 +31,7 @@ impl DruckerPragerYield {
     /// Mean stress of the apex, π_apex = √2 κ / (√3 μ) (+∞ for a pressure-independent criterion).
     #[inline]
     pub fn apex_pressure(&self, kappa: f64) -> f64 {
-        if self.mu > 0.0 {
-            2f64.sqrt() * kappa / (3f64.sqrt() * self.mu)
-        } else {
-            f64::INFINITY
-        }
+        if self.mu > 0.0 { 2f64.sqrt() * kappa / (3f64.sqrt() * self.mu) } else { f64::INFINITY }
     }
 
     /// Deviatoric stress norm admissible at mean stress π: ‖s‖_max = √2 κ − √3 μ π.
