@@ -120,7 +120,8 @@ impl StepObserver for Bar {
         ));
     }
     fn step_cut(&mut self, sim: &Simulation, dt: f64, e: &StepError) {
-        self.bar.println(format!("warning: step {} at t = {:.6e} s: {e}; retrying with dt = {dt:.3e} s", sim.steps + 1, sim.time));
+        let msg = format!("warning: step {} at t = {:.6e} s: {e}; retrying with dt = {dt:.3e} s", sim.steps + 1, sim.time);
+        self.message(&msg);
     }
 }
 

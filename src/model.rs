@@ -23,13 +23,16 @@ pub struct Model {
     pub gravity: [f64; 2],
     /// Fixed displacement components per node.
     pub fixed: Vec<[bool; 2]>,
+    /// Prescribed nodal forces (N/m), e.g. the consistent nodal loads of an edge traction.
+    pub nodal_forces: Vec<[f64; 2]>,
 }
 
 impl Model {
     /// A model with no Dirichlet conditions.
     pub fn new(mesh: Mesh, materials: Vec<Material>, gravity: [f64; 2]) -> Self {
         let fixed = vec![[false; 2]; mesh.n_nodes()];
-        Self { mesh, materials, gravity, fixed }
+        let nodal_forces = vec![[0.0; 2]; mesh.n_nodes()];
+        Self { mesh, materials, gravity, fixed, nodal_forces }
     }
 
     /// Apply a condition on a named side. Slip needs an axis-aligned side.
@@ -55,6 +58,20 @@ impl Model {
             }
         }
         Ok(())
+    }
+
+    /// A uniform traction t (N/m² per unit thickness) on the straight segments between
+    /// consecutive `nodes`, as consistent nodal loads (half of each segment's load to each end).
+    pub fn add_edge_traction(&mut self, nodes: &[u32], traction: [f64; 2]) {
+        for w in nodes.windows(2) {
+            let (a, b) = (self.mesh.nodes[w[0] as usize], self.mesh.nodes[w[1] as usize]);
+            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            for &n in w {
+                for c in 0..2 {
+                    self.nodal_forces[n as usize][c] += 0.5 * len * traction[c];
+                }
+            }
+        }
     }
 
     /// Largest small-strain bulk modulus of the materials.

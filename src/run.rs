@@ -71,7 +71,7 @@ struct Row {
 }
 
 fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
-    let e = energies(&sim.model, &sim.particles);
+    let e = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     let (steps, iters) = (sim.steps - since.0, sim.stats.newton_iterations - since.1);
     let mut columns = vec!["step", "time"];
     let mut values = vec![sim.steps as f64, sim.time];
@@ -108,7 +108,7 @@ fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
 }
 
 fn summary(case: &Case, sim: &Simulation, e0: &Energies, wall: f64, finished: bool, error: Option<String>) -> Summary {
-    let e = energies(&sim.model, &sim.particles);
+    let e = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     Summary {
         title: case.spec.title.clone(),
         case: case.file(),
@@ -162,7 +162,7 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
     let mut sim = Simulation::new(built);
     sim.stepper.settings.verbose = opts.verbose;
     let mut out = OutputWriter::create(&opts.out_dir).with_context(|| format!("creating {}", opts.out_dir.display()))?;
-    let e0 = energies(&sim.model, &sim.particles);
+    let e0 = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     let ck_path = out.path("checkpoint.bin");
 
     if opts.resume {

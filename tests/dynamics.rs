@@ -57,7 +57,7 @@ fn vibrate(n_cells: usize, steps_per_period: usize, periods: usize, formulation:
     let mut st = Stepper::new(StepSettings { formulation, rel_tol: 1e-10, ..Default::default() });
     let dt = t1 / steps_per_period as f64;
     let energy = |p: &Particles| {
-        let e = talus::measure::energy::energies(&model, p);
+        let e = talus::measure::energy::energies(&model, p, formulation == Formulation::Mixed);
         e.kinetic + e.strain
     };
     let mut energies = vec![energy(&p)];

@@ -41,7 +41,7 @@ fn tangent_error(kind: ElementKind, material: Material, mixed: bool, amplitude: 
     let mut loc = Located::default();
     locate(mesh, &p.x, &mut loc).unwrap();
     let mut nodal = NodalFields::default();
-    p2g(mesh, &p, &loc, model.gravity, &model.fixed, &mut nodal);
+    p2g(mesh, &p, &loc, model.gravity, &model.fixed, &model.nodal_forces, &mut nodal);
     let ndn = if mixed { 3 } else { 2 };
     let dofs = DofMap::new(ndn, &nodal.active, &model.fixed);
     let (pattern, scatter) = Pattern::build(loc.active.iter().map(|&e| mesh.element(e as usize)), mesh.kind.nodes(), &dofs);

@@ -90,8 +90,10 @@ pub trait ConstitutiveLaw {
     fn bulk_modulus(&self) -> f64;
     /// Small-strain shear modulus G (Pa).
     fn shear_modulus(&self) -> f64;
-    /// Elastic stored energy per unit reference volume ψ(bᵉ) (J/m³).
-    fn stored_energy(&self, be: &Mat3) -> f64;
+    /// Elastic stored energy per unit reference volume ψ(bᵉ) (J/m³). With a pressure π (mixed
+    /// formulation) the volumetric part is the mixed one, π θ − π²/(2K), which equals ½ K θ²
+    /// when π = K θ.
+    fn stored_energy(&self, be: &Mat3, pressure: Option<f64>) -> f64;
     /// Whether the tangent is symmetric (hyperelastic or associative).
     fn symmetric_tangent(&self) -> bool;
 }
@@ -140,8 +142,8 @@ impl ConstitutiveLaw for Law {
     fn shear_modulus(&self) -> f64 {
         dispatch!(self, l => l.shear_modulus())
     }
-    fn stored_energy(&self, be: &Mat3) -> f64 {
-        dispatch!(self, l => l.stored_energy(be))
+    fn stored_energy(&self, be: &Mat3, pressure: Option<f64>) -> f64 {
+        dispatch!(self, l => l.stored_energy(be, pressure))
     }
     fn symmetric_tangent(&self) -> bool {
         dispatch!(self, l => l.symmetric_tangent())

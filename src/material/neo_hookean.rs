@@ -98,8 +98,17 @@ impl NeoHookean {
 
     /// ψ(b) of eq. 10.
     pub fn energy(&self, b: &Mat3) -> f64 {
+        self.energy_with(b, None)
+    }
+
+    /// ψ(b), or its mixed form W(b̄) + π θ − π²/(2K) with a given pressure π.
+    pub fn energy_with(&self, b: &Mat3, pressure: Option<f64>) -> f64 {
         let (theta, scale) = volumetric_split(b);
-        0.5 * self.bulk * theta * theta + 0.5 * self.shear * (b.trace() * scale - 3.0)
+        let volumetric = match pressure {
+            None => 0.5 * self.bulk * theta * theta,
+            Some(p) => p * theta - p * p / (2.0 * self.bulk),
+        };
+        volumetric + 0.5 * self.shear * (b.trace() * scale - 3.0)
     }
 }
 
@@ -136,8 +145,8 @@ impl ConstitutiveLaw for NeoHookean {
     fn shear_modulus(&self) -> f64 {
         self.shear
     }
-    fn stored_energy(&self, be: &Mat3) -> f64 {
-        self.energy(be)
+    fn stored_energy(&self, be: &Mat3, pressure: Option<f64>) -> f64 {
+        self.energy_with(be, pressure)
     }
     fn symmetric_tangent(&self) -> bool {
         true

@@ -33,6 +33,9 @@ use std::sync::Arc;
 use std::time::Instant;
 use time_scheme::Integrator;
 
+/// Smallest nodal support volume, relative to the largest, that carries a pressure unknown.
+pub const PRESSURE_SUPPORT: f64 = 0.05;
+
 /// Why a step failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepError {
@@ -118,6 +121,10 @@ pub struct Stepper {
     slot: Vec<u32>,
     /// Nodes whose pressure in `pi` is a converged solution of the last step.
     pi_active: Vec<bool>,
+    /// ‖f_int‖ of the last converged step (the force scale of the next one).
+    previous_internal: f64,
+    /// Nodes with a pressure unknown (mixed formulation).
+    pressure_active: Vec<bool>,
 }
 
 impl Stepper {
@@ -135,12 +142,19 @@ impl Stepper {
             a_new: Vec::new(),
             slot: Vec::new(),
             pi_active: Vec::new(),
+            previous_internal: 0.0,
+            pressure_active: Vec::new(),
         }
     }
 
     /// The nodal fields of the last step (for output).
     pub fn nodal(&self) -> &NodalFields {
         &self.nodal
+    }
+
+    /// Nodal displacement increments of the last converged step.
+    pub fn nodal_increment(&self) -> &[[f64; 2]] {
+        &self.du
     }
 
     /// Nodal pressure (Kirchhoff mean stress) of the last converged step.
@@ -159,12 +173,19 @@ impl Stepper {
         times.locate = t.elapsed().as_secs_f64();
 
         let t = Instant::now();
-        p2g::p2g(mesh, particles, &self.located, model.gravity, &model.fixed, &mut self.nodal);
+        p2g::p2g(mesh, particles, &self.located, model.gravity, &model.fixed, &model.nodal_forces, &mut self.nodal);
         times.p2g = t.elapsed().as_secs_f64();
 
         let t = Instant::now();
         let ndn = if mixed { 3 } else { 2 };
-        let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
+        // Mixed: pressure unknowns only on nodes whose support Σ N V₀ is not negligible. A node that
+        // only grazes the body (its element's points have N ≈ 0 there) has an almost empty
+        // continuity row, and its pressure — a Lagrange multiplier near incompressibility — would
+        // be undetermined; it lies outside the body's boundary, so its pressure is zero.
+        let vmax = self.nodal.volume.iter().cloned().fold(0.0, f64::max);
+        self.pressure_active.clear();
+        self.pressure_active.extend(self.nodal.active.iter().zip(&self.nodal.volume).map(|(&a, &v)| a && v >= PRESSURE_SUPPORT * vmax));
+        let dofs = DofMap::with_pressure(ndn, &self.nodal.active, &model.fixed, &self.pressure_active);
         let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
             let elements = self.located.active.iter().map(|&e| mesh.element(e as usize));
@@ -197,11 +218,11 @@ impl Stepper {
         // active then (the grid does not move), else from the projection of the points' values.
         // Only the Newton starting point changes, not the converged solution.
         let warm = self.pi.len() == nn && self.pi_active.len() == nn;
+        self.pi.resize(nn, 0.0);
         for i in 0..nn {
-            if !(warm && self.pi_active[i] && self.nodal.active[i]) {
-                if self.pi.len() < nn {
-                    self.pi.resize(nn, 0.0);
-                }
+            if !self.pressure_active[i] {
+                self.pi[i] = 0.0;
+            } else if !(warm && self.pi_active[i]) {
                 self.pi[i] = self.nodal.pi[i];
             }
         }
@@ -224,6 +245,7 @@ impl Stepper {
             settings: &self.settings,
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
+            previous_internal: self.previous_internal,
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {
@@ -234,7 +256,8 @@ impl Stepper {
             }
         };
         self.pi_active.clear();
-        self.pi_active.extend_from_slice(&self.nodal.active);
+        self.pi_active.extend_from_slice(&self.pressure_active);
+        self.previous_internal = report.internal_force;
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;
 

@@ -5,9 +5,11 @@
 //! (mixed) the continuity residual of [`crate::formulation::mixed`]. The tangent is the consistent
 //! one, so convergence is quadratic near the solution.
 //!
-//! Convergence: ‖r_u‖ ≤ max(rel_tol · F, abs_tol) where F is the step's force scale, the largest
-//! of ‖f_int‖, ‖f_ext‖ and ‖inertia‖ at the first iterate; the pressure residual is made a force
-//! (× K_max/h) and meets the same test. The first iterate is the constant-acceleration predictor
+//! Convergence: ‖r‖ ≤ max(rel_tol · F, abs_tol), where F is the step's force scale: the largest
+//! of ‖f_ext‖, the inertia ‖M a_n‖ at the start of the step, and ‖f_int‖ of the last converged
+//! step. It is taken from converged states only, so that a poor predictor (an element nearly
+//! inverted at the first iterate, say) cannot inflate it and let a bad iterate pass. The pressure
+//! residual is made a force (× K_max/h) and enters the same norm. The first iterate is the constant-acceleration predictor
 //! Δu = Δt v_n + ½ Δt² a_n.
 //!
 //! Tangent reuse (`adaptive`, the default): the tangent is assembled and factored at the first
@@ -43,6 +45,8 @@ pub struct NewtonInput<'a> {
     pub symmetric: bool,
     /// Factor turning a continuity residual into a force (K_max / h).
     pub pressure_scale: f64,
+    /// ‖f_int‖ of the last converged step (0 at the start).
+    pub previous_internal: f64,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -53,6 +57,8 @@ pub struct NewtonReport {
     pub residuals: Vec<f64>,
     /// Force scale F of the step.
     pub force_scale: f64,
+    /// ‖f_int‖ at the converged iterate.
+    pub internal_force: f64,
     pub linear_iterations: usize,
     /// Tangents assembled and factored.
     pub tangents: usize,
@@ -96,6 +102,7 @@ pub fn solve(
         assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values)
             .map_err(|e| StepError::Inverted { iteration: it, det: e.det })?;
         let (mut fi, mut fe, mut fm, mut res) = (0.0, 0.0, 0.0, 0.0);
+        let mut fan = 0.0;
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             let (node, c) = (node as usize, c as usize);
             if c < 2 {
@@ -110,6 +117,7 @@ pub fn solve(
                 fi += f_int * f_int;
                 fe += f_ext * f_ext;
                 fm += inertia * inertia;
+                fan += (m * nodal.a[node][c]).powi(2);
                 res += work.r[g] * work.r[g];
             } else {
                 res += (work.r[g] * inp.pressure_scale).powi(2);
@@ -118,9 +126,15 @@ pub fn solve(
         rep.assemble_s += t0.elapsed().as_secs_f64();
         let res = res.sqrt();
         if it == 0 && tangent {
-            scale = fi.sqrt().max(fe.sqrt()).max(fm.sqrt());
+            scale = fe.sqrt().max(fan.sqrt()).max(inp.previous_internal);
+            if scale == 0.0 {
+                // Nothing converged yet and nothing loads the system (a first step driven by
+                // initial velocities only): fall back to this iterate's forces.
+                scale = fi.sqrt().max(fm.sqrt());
+            }
             rep.force_scale = scale;
         }
+        let _ = fm;
         let converged = res <= (s.rel_tol * scale).max(s.abs_tol);
         if !tangent && !converged && res > REUSE_RATIO * prev && res.is_finite() {
             // Reuse is not paying off: assemble this iterate again with its tangent.
@@ -138,6 +152,7 @@ pub fn solve(
         }
         if converged {
             rep.iterations = it;
+            rep.internal_force = fi.sqrt();
             return Ok(rep);
         }
         if it == s.max_iterations {

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //!   m_I = Σ_p N_I(x_p) m_p,    v_I = Σ_p N_I m_p v_p / m_I,    a_I = Σ_p N_I m_p a_p / m_I,
-//!   f_ext,I = Σ_p N_I m_p g,   π_I = Σ_p N_I m_p π_p / m_I
+//!   f_ext,I = Σ_p N_I m_p g + (prescribed nodal loads),   π_I = Σ_p N_I m_p π_p / m_I
 //! ```
 //!
 //! Fixed components get zero velocity and acceleration. A node is active when it belongs to an
@@ -22,13 +22,23 @@ pub struct NodalFields {
     pub f_ext: Vec<[f64; 2]>,
     /// Kirchhoff mean stress (initial guess of the mixed formulation's nodal pressure).
     pub pi: Vec<f64>,
+    /// Support volume Σ_p N_I V₀_p of each node.
+    pub volume: Vec<f64>,
     pub active: Vec<bool>,
 }
 
 /// Relative mass below which a node is treated as empty.
 const EMPTY_NODE: f64 = 1e-10;
 
-pub fn p2g(mesh: &Mesh, particles: &Particles, located: &Located, gravity: [f64; 2], fixed: &[[bool; 2]], out: &mut NodalFields) {
+pub fn p2g(
+    mesh: &Mesh,
+    particles: &Particles,
+    located: &Located,
+    gravity: [f64; 2],
+    fixed: &[[bool; 2]],
+    nodal_forces: &[[f64; 2]],
+    out: &mut NodalFields,
+) {
     let nn = mesh.n_nodes();
     let reset = |v: &mut Vec<[f64; 2]>| {
         v.clear();
@@ -38,9 +48,12 @@ pub fn p2g(mesh: &Mesh, particles: &Particles, located: &Located, gravity: [f64;
     out.mass.resize(nn, 0.0);
     out.pi.clear();
     out.pi.resize(nn, 0.0);
+    out.volume.clear();
+    out.volume.resize(nn, 0.0);
     reset(&mut out.v);
     reset(&mut out.a);
-    reset(&mut out.f_ext);
+    out.f_ext.clear();
+    out.f_ext.extend_from_slice(nodal_forces);
     let nne = mesh.kind.nodes();
     for &p in &located.order {
         let p = p as usize;
@@ -51,6 +64,7 @@ pub fn p2g(mesh: &Mesh, particles: &Particles, located: &Located, gravity: [f64;
             let i = nodes[a] as usize;
             let w = s.n[a] * m;
             out.mass[i] += w;
+            out.volume[i] += s.n[a] * particles.volume0[p];
             out.pi[i] += w * particles.mean_stress[p];
             for c in 0..2 {
                 out.v[i][c] += w * particles.v[p][c];

@@ -106,8 +106,8 @@ impl ConstitutiveLaw for DruckerPrager {
     fn shear_modulus(&self) -> f64 {
         self.elastic.shear
     }
-    fn stored_energy(&self, be: &Mat3) -> f64 {
-        self.elastic.energy(be)
+    fn stored_energy(&self, be: &Mat3, pressure: Option<f64>) -> f64 {
+        self.elastic.energy_with(be, pressure)
     }
     fn symmetric_tangent(&self) -> bool {
         false
