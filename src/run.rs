@@ -4,6 +4,7 @@
 //! checkpoint.
 
 use crate::case::{Case, build};
+use crate::measure::column;
 use crate::measure::energy::{Energies, energies};
 use crate::output::vtu::{GridFields, write_grid, write_particles};
 use crate::output::{OutputIndex, OutputWriter, checkpoint};
@@ -55,6 +56,7 @@ pub struct Summary {
     pub phase_seconds: crate::step::PhaseTimes,
     pub mass: f64,
     pub energy: EnergySummary,
+    pub column: Option<ColumnSummary>,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -65,36 +67,101 @@ pub struct EnergySummary {
     pub potential: f64,
 }
 
+/// `summary.json`'s granular-column part: the final (or current) deposit.
+#[derive(Clone, Debug, Serialize)]
+pub struct ColumnSummary {
+    /// Whether the run stopped because the flow came to rest.
+    pub at_rest: bool,
+    /// Time (s) and dimensionless time when rest was detected.
+    pub rest_time: Option<f64>,
+    pub rest_dimensionless_time: Option<f64>,
+    /// Fronts (m) and relative runouts (L_f − l₀)/l₀ from the initial edges.
+    pub front_right: Option<f64>,
+    pub front_left: Option<f64>,
+    pub runout_right: Option<f64>,
+    pub runout_left: Option<f64>,
+    /// Final height H_f (m) and H_f/l₀.
+    pub max_height: f64,
+    pub height_ratio: f64,
+    /// Free-surface height at the original upper corners (m).
+    pub corner_heights: Vec<f64>,
+    /// Mirror asymmetry of the deposit (free columns): ∫|t(x) − t(−x)| / ∫ t.
+    pub asymmetry: Option<f64>,
+}
+
+fn column_summary(sim: &Simulation, rest: Option<f64>) -> Option<ColumnSummary> {
+    let geo = sim.column.as_ref()?;
+    let m = geo.measure(&sim.particles);
+    let asym = match (geo.left_edge, geo.right_edge) {
+        (Some(l), Some(r)) => Some(column::asymmetry(&sim.particles, 0.5 * (l + r), geo.bin)),
+        _ => None,
+    };
+    Some(ColumnSummary {
+        at_rest: rest.is_some(),
+        rest_time: rest,
+        rest_dimensionless_time: rest.and_then(|t| sim.scales.map(|s| s.dimensionless_time(t))),
+        front_right: m.front_right,
+        front_left: m.front_left,
+        runout_right: m.front_right.zip(geo.right_edge).map(|(f, e)| geo.runout(f, e)),
+        runout_left: m.front_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)),
+        max_height: m.max_height,
+        height_ratio: m.max_height / geo.length,
+        corner_heights: m.corner_heights,
+        asymmetry: asym,
+    })
+}
+
 struct Row {
-    columns: Vec<&'static str>,
+    columns: Vec<String>,
     values: Vec<f64>,
 }
 
 fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
     let e = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     let (steps, iters) = (sim.steps - since.0, sim.stats.newton_iterations - since.1);
-    let mut columns = vec!["step", "time"];
+    let mut columns: Vec<String> = vec!["step".into(), "time".into()];
     let mut values = vec![sim.steps as f64, sim.time];
     if let Some(t) = sim.dimensionless_time() {
-        columns.push("T");
+        columns.push("T".into());
         values.push(t);
     }
-    columns.extend([
-        "dt",
-        "kinetic_energy",
-        "strain_energy",
-        "potential_energy",
-        "total_energy",
-        "steps",
-        "newton_iterations",
-        "mean_iterations",
-        "residual",
-        "wall_time",
-    ]);
+    if let Some(geo) = &sim.column {
+        let m = geo.measure(&sim.particles);
+        let nan = f64::NAN;
+        columns.extend(["front_right", "front_left", "runout_right", "runout_left", "max_height"].map(String::from));
+        values.extend([
+            m.front_right.unwrap_or(nan),
+            m.front_left.unwrap_or(nan),
+            m.front_right.zip(geo.right_edge).map(|(f, e)| geo.runout(f, e)).unwrap_or(nan),
+            m.front_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)).unwrap_or(nan),
+            m.max_height,
+        ]);
+        for (k, h) in m.corner_heights.iter().enumerate() {
+            columns.push(format!("corner_height_{}", k + 1));
+            values.push(*h);
+        }
+    }
+    columns.extend(
+        [
+            "dt",
+            "kinetic_energy",
+            "grid_kinetic_energy",
+            "strain_energy",
+            "potential_energy",
+            "total_energy",
+            "steps",
+            "newton_iterations",
+            "mean_iterations",
+            "residual",
+            "wall_time",
+        ]
+        .map(String::from),
+    );
     let dpe = e.gravitational - e0.gravitational;
     values.extend([
         sim.dt,
         e.kinetic,
+        sim.stepper.grid_kinetic_energy(),
         e.strain,
         dpe,
         e.kinetic + e.strain + dpe,
@@ -107,7 +174,7 @@ fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
     Row { columns, values }
 }
 
-fn summary(case: &Case, sim: &Simulation, e0: &Energies, wall: f64, finished: bool, error: Option<String>) -> Summary {
+fn summary(case: &Case, sim: &Simulation, e0: &Energies, wall: f64, finished: bool, error: Option<String>, rest: Option<f64>) -> Summary {
     let e = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     Summary {
         title: case.spec.title.clone(),
@@ -132,6 +199,7 @@ fn summary(case: &Case, sim: &Simulation, e0: &Energies, wall: f64, finished: bo
         phase_seconds: sim.stats.times,
         mass: sim.particles.total_mass(),
         energy: EnergySummary { kinetic: e.kinetic, strain: e.strain, potential: e.gravitational - e0.gravitational },
+        column: column_summary(sim, rest),
     }
 }
 
@@ -198,10 +266,12 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
     if !opts.resume {
         snapshot(&mut out, &sim, sim.control.vtu)?;
         let r = row(&sim, &e0, since, 0.0);
-        out.add_row(&r.columns, r.values)?;
+        out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
     }
     let mut k = (sim.time / every + 1e-9).floor() as u64;
     let stop = opts.until.unwrap_or(end).min(end);
+    let mut rest = None;
+    let mut quiet = 0;
     loop {
         if sim.time >= stop * (1.0 - 1e-12) {
             break;
@@ -213,13 +283,13 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
         if let Err(e) = result {
             let msg = e.to_string();
             progress.message(&format!("stopping: {msg}"));
-            out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, Some(msg.clone())))?;
+            out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, Some(msg.clone()), None))?;
             bail!("{}: {msg} (outputs up to t = {:.6e} s are in {})", case.file(), sim.time, opts.out_dir.display());
         }
         snapshot(&mut out, &sim, sim.control.vtu)?;
         let r = row(&sim, &e0, since, wall);
         since = (sim.steps, sim.stats.newton_iterations);
-        out.add_row(&r.columns, r.values)?;
+        out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
         if sim.control.checkpoint {
             let clock = checkpoint::Clock {
                 fingerprint: case.fingerprint(),
@@ -232,12 +302,26 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
             };
             checkpoint::write(&ck_path, &clock, &sim.particles).context("writing checkpoint.bin")?;
         }
-        out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, None))?;
+        out.write_json("summary.json", &summary(case, &sim, &e0, wall, false, None, None))?;
         progress.snapshot(&sim);
+        if let Some(geo) = &sim.column {
+            let e = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
+            // The grid's kinetic energy: the motion the grid resolves (see step::g2p).
+            let kinetic = sim.stepper.grid_kinetic_energy();
+            quiet = if geo.quiet(&geo.measure(&sim.particles), kinetic, e0.gravitational - e.gravitational) { quiet + 1 } else { 0 };
+            if quiet >= 2 {
+                rest = Some(sim.time);
+                progress.message(&format!(
+                    "at rest at t = {:.6e} s (grid kinetic energy below {} of the released potential energy)",
+                    sim.time, geo.rest_fraction
+                ));
+                break;
+            }
+        }
     }
-    let finished = sim.time >= end * (1.0 - 1e-12);
+    let finished = rest.is_some() || sim.time >= end * (1.0 - 1e-12);
     let note = (!finished).then(|| format!("stopped at t = {:.6e} s as asked (--until); continue with --resume", sim.time));
-    let s = summary(case, &sim, &e0, wall0.elapsed().as_secs_f64(), finished, note);
+    let s = summary(case, &sim, &e0, wall0.elapsed().as_secs_f64(), finished, note, rest);
     out.write_json("summary.json", &s)?;
     Ok(s)
 }

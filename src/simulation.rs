@@ -5,6 +5,7 @@
 //! stops the run with the step, time, Δt and reason, leaving the last converged state intact.
 
 use crate::case::{Built, RunControl, Scales};
+use crate::measure::column::ColumnGeometry;
 use crate::model::Model;
 use crate::particles::Particles;
 use crate::step::{PhaseTimes, StepError, StepReport, Stepper};
@@ -32,6 +33,7 @@ pub struct Simulation {
     pub stepper: Stepper,
     pub control: RunControl,
     pub scales: Option<Scales>,
+    pub column: Option<ColumnGeometry>,
     pub body_names: Vec<String>,
     pub time: f64,
     pub steps: u64,
@@ -58,6 +60,7 @@ impl Simulation {
             stepper: Stepper::new(b.settings),
             control: b.control,
             scales: b.scales,
+            column: b.column,
             body_names: b.body_names,
             time: 0.0,
             steps: 0,

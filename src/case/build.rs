@@ -7,6 +7,7 @@ use crate::grid::{Diagonal, ElementKind, StructuredGrid};
 use crate::linalg::LinearSolverKind;
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, NeoHookean};
+use crate::measure::column::ColumnGeometry;
 use crate::model::{Model, SideCondition};
 use crate::particles::Particles;
 use crate::particles::generate::{BodyShape, seed_points};
@@ -47,6 +48,7 @@ pub struct Built {
     pub settings: StepSettings,
     pub control: RunControl,
     pub scales: Option<Scales>,
+    pub column: Option<ColumnGeometry>,
     pub body_names: Vec<String>,
 }
 
@@ -244,6 +246,7 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
     c.require(sv.rel_tol < 1.0, "solver.rel_tol", sv.rel_tol, "must be < 1")?;
     c.positive("solver.abs_tol", sv.abs_tol)?;
     c.require(sv.stabilization.is_finite() && sv.stabilization >= 0.0, "solver.stabilization", sv.stabilization, "must be ≥ 0")?;
+    c.require((0.0..=1.0).contains(&sv.pic_fraction), "solver.pic_fraction", sv.pic_fraction, "must lie in [0, 1]")?;
     let scheme = match sv.time_scheme {
         SchemeName::Newmark => TimeScheme::Newmark,
         SchemeName::QuasiStatic => TimeScheme::QuasiStatic,
@@ -273,6 +276,7 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
             LinearSolverName::Auto => LinearSolverKind::Auto,
         },
         reuse_tangent: sv.newton == NewtonName::Adaptive,
+        pic_fraction: sv.pic_fraction,
         verbose: false,
     };
 
@@ -298,5 +302,30 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
         }
         None => None,
     };
-    Ok(Built { model, particles, settings, control, scales, body_names })
+    let column = match &s.column {
+        None => None,
+        Some(col) => {
+            let sc = scales.ok_or_else(|| c.err("column", "[column]", "needs [scales] (length = l0, height = h0)"))?;
+            for (k, v) in [("column.left_edge", col.left_edge), ("column.right_edge", col.right_edge)] {
+                if let Some(v) = v {
+                    c.require(v.is_finite() && v >= g.min[0] && v <= g.max[0], k, v, "must lie inside the grid")?;
+                }
+            }
+            c.require(col.left_edge.is_some() || col.right_edge.is_some(), "column.right_edge", "missing", "give at least one free edge")?;
+            c.require(col.rest_fraction.is_finite() && col.rest_fraction >= 0.0, "column.rest_fraction", col.rest_fraction, "must be ≥ 0")?;
+            let corners = col.corners.clone().unwrap_or_else(|| [col.left_edge, col.right_edge].into_iter().flatten().collect());
+            Some(ColumnGeometry {
+                left_edge: col.left_edge,
+                right_edge: col.right_edge,
+                corners,
+                base: col.base,
+                height: sc.height,
+                length: sc.length,
+                density: model.materials[0].density,
+                bin: 0.5 * g.cell_size,
+                rest_fraction: col.rest_fraction,
+            })
+        }
+    };
+    Ok(Built { model, particles, settings, control, scales, column, body_names })
 }

@@ -23,6 +23,9 @@ pub struct CaseFile {
     /// Reference lengths for the dimensionless time T = t √(g h₀) / l₀.
     #[serde(default)]
     pub scales: Option<ScalesSpec>,
+    /// Granular-column measurements (runout, heights) and stopping at rest.
+    #[serde(default)]
+    pub column: Option<ColumnSpec>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
@@ -226,6 +229,9 @@ pub struct SolverSpec {
     /// PPP factor: α = stabilization / G.
     #[serde(default = "default_stabilization")]
     pub stabilization: f64,
+    /// Share of the grid (PIC) velocity in the point velocity update, in [0, 1].
+    #[serde(default)]
+    pub pic_fraction: f64,
     /// Worker threads (0: all cores).
     #[serde(default)]
     pub threads: usize,
@@ -293,4 +299,29 @@ pub struct ScalesSpec {
     pub length: f64,
     /// h₀ (m).
     pub height: f64,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ColumnSpec {
+    /// Initial left edge of the column (m); omit when that side is a wall.
+    #[serde(default)]
+    pub left_edge: Option<f64>,
+    /// Initial right edge (m); omit when that side is a wall.
+    #[serde(default)]
+    pub right_edge: Option<f64>,
+    /// Abscissae of the original upper corners (m) [default: the free edges].
+    #[serde(default)]
+    pub corners: Option<Vec<f64>>,
+    /// Base level (m).
+    #[serde(default)]
+    pub base: f64,
+    /// Stop when the kinetic energy falls below this fraction of the potential energy released
+    /// so far (checked at every snapshot); 0 never stops early.
+    #[serde(default = "default_rest")]
+    pub rest_fraction: f64,
+}
+
+fn default_rest() -> f64 {
+    1e-3
 }

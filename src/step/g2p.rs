@@ -5,8 +5,12 @@
 //!   F_p ← f F_p,   (bᵉ, ε_p) ← law.commit(f bᵉ fᵀ, response),   σ_p = τ / det F_p
 //! ```
 //!
-//! The velocity update is the incremental (FLIP-like) one of the Kratos implicit MPM; the grid
-//! then returns to its initial position (nothing to do: the mesh is never moved).
+//! The velocity update is the incremental (FLIP-like) one of the Kratos implicit MPM. It keeps the
+//! part of the point velocities that the grid cannot represent (the null space of P2G): in a
+//! deposit at rest the grid velocity vanishes while that part survives, undamped. An optional
+//! share λ of the grid velocity, v_p = (1 − λ) v_FLIP + λ Σ N_I v_I,n+1 (`solver.pic_fraction`),
+//! removes it at the price of a little dissipation of the resolved motion. The grid then returns
+//! to its initial position (nothing to do: the mesh is never moved).
 
 use super::locate::Located;
 use super::time_scheme::Integrator;
@@ -26,6 +30,8 @@ pub fn g2p(
     trial: &[TrialPoint],
     du: &[[f64; 2]],
     a_nodal: &[[f64; 2]],
+    v_nodal: &[[f64; 2]],
+    pic: f64,
     integ: &Integrator,
 ) {
     let mesh = &model.mesh;
@@ -39,17 +45,19 @@ pub fn g2p(
             let n = &located.shape[p].n;
             let mut d = [0.0; 2];
             let mut acc = [0.0; 2];
+            let mut vg = [0.0; 2];
             for k in 0..nne {
                 let i = nodes[k] as usize;
                 for c in 0..2 {
                     d[c] += n[k] * du[i][c];
                     acc[c] += n[k] * a_nodal[i][c];
+                    vg[c] += n[k] * v_nodal[i][c];
                 }
             }
             for c in 0..2 {
                 x[c] += d[c];
                 u[c] += d[c];
-                v[c] = integ.velocity(v[c], acc_p[c], acc[c]);
+                v[c] = (1.0 - pic) * integ.velocity(v[c], acc_p[c], acc[c]) + pic * vg[c];
                 acc_p[c] = if integ.dynamic { acc[c] } else { 0.0 };
             }
             let f_new = t.f_inc * *f;

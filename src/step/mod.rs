@@ -118,6 +118,7 @@ pub struct Stepper {
     du: Vec<[f64; 2]>,
     pi: Vec<f64>,
     a_new: Vec<[f64; 2]>,
+    v_new: Vec<[f64; 2]>,
     slot: Vec<u32>,
     /// Nodes whose pressure in `pi` is a converged solution of the last step.
     pi_active: Vec<bool>,
@@ -140,6 +141,7 @@ impl Stepper {
             du: Vec::new(),
             pi: Vec::new(),
             a_new: Vec::new(),
+            v_new: Vec::new(),
             slot: Vec::new(),
             pi_active: Vec::new(),
             previous_internal: 0.0,
@@ -155,6 +157,12 @@ impl Stepper {
     /// Nodal displacement increments of the last converged step.
     pub fn nodal_increment(&self) -> &[[f64; 2]] {
         &self.du
+    }
+
+    /// Kinetic energy of the grid at the end of the last step, Σ ½ m_I |v_I,n+1|²: the motion the
+    /// grid resolves (the points may carry more, see [`g2p`]).
+    pub fn grid_kinetic_energy(&self) -> f64 {
+        self.nodal.mass.iter().zip(&self.v_new).map(|(m, v)| 0.5 * m * (v[0] * v[0] + v[1] * v[1])).sum()
     }
 
     /// Nodal pressure (Kirchhoff mean stress) of the last converged step.
@@ -264,10 +272,14 @@ impl Stepper {
         let t = Instant::now();
         self.a_new.clear();
         self.a_new.resize(nn, [0.0; 2]);
+        self.v_new.clear();
+        self.v_new.resize(nn, [0.0; 2]);
         for &(node, c) in &system.eq {
             let (node, c) = (node as usize, c as usize);
             if c < 2 {
-                self.a_new[node][c] = integ.acceleration(self.du[node][c], self.nodal.v[node][c], self.nodal.a[node][c]);
+                let (v, a) = (self.nodal.v[node][c], self.nodal.a[node][c]);
+                self.a_new[node][c] = integ.acceleration(self.du[node][c], v, a);
+                self.v_new[node][c] = integ.velocity(v, a, self.a_new[node][c]);
             }
         }
         self.slot.clear();
@@ -275,7 +287,18 @@ impl Stepper {
         for (s, &p) in self.located.order.iter().enumerate() {
             self.slot[p as usize] = s as u32;
         }
-        g2p::g2p(model, particles, &self.located, &self.slot, &self.buffers.trial, &self.du, &self.a_new, &integ);
+        g2p::g2p(
+            model,
+            particles,
+            &self.located,
+            &self.slot,
+            &self.buffers.trial,
+            &self.du,
+            &self.a_new,
+            &self.v_new,
+            self.settings.pic_fraction,
+            &integ,
+        );
         times.g2p = t.elapsed().as_secs_f64();
 
         Ok(StepReport {

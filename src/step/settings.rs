@@ -37,6 +37,9 @@ pub struct StepSettings {
     pub linear_solver: LinearSolverKind,
     /// Reuse the factored tangent while Newton converges fast (see [`super::newton`]).
     pub reuse_tangent: bool,
+    /// Share λ of the grid (PIC) velocity in the point velocity update, v = (1 − λ) v_FLIP + λ v_PIC
+    /// (see [`super::g2p`]); 0 is the incremental update of theory.md §1.5.
+    pub pic_fraction: f64,
     /// Print every Newton iteration.
     pub verbose: bool,
 }
@@ -52,6 +55,7 @@ impl Default for StepSettings {
             stabilization: 1.0,
             linear_solver: LinearSolverKind::Auto,
             reuse_tangent: true,
+            pic_fraction: 0.0,
             verbose: false,
         }
     }
