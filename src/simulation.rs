@@ -1,7 +1,8 @@
 //! A simulation in time: the model, the particles, the stepper and the clock, with step-size
 //! control. A step that fails to converge (or inverts an element, or whose linear solve fails) is
-//! discarded and retried at half the time step, up to `max_step_cuts` times; after four
-//! successful steps the step grows back (×2) towards the requested Δt. A step that still fails
+//! discarded and retried at half the time step, up to `max_step_cuts` times and never below
+//! Δt / 2^max_step_cuts; after four successful steps the step grows back (×2) towards the
+//! requested Δt. A step that still fails
 //! stops the run with the step, time, Δt and reason, leaving the last converged state intact.
 
 use crate::case::{Built, RunControl, Scales};
@@ -97,7 +98,9 @@ impl Simulation {
                     obs.step_done(self, &report);
                 }
                 Err(error) => {
-                    if error.is_recoverable() && cuts < self.control.max_step_cuts {
+                    // Never below Δt / 2^max_step_cuts, however many cuts succeeded before.
+                    let dt_min = self.control.dt / 2f64.powi(self.control.max_step_cuts as i32);
+                    if error.is_recoverable() && cuts < self.control.max_step_cuts && 0.5 * dt >= dt_min * (1.0 - 1e-9) {
                         cuts += 1;
                         self.stats.step_cuts += 1;
                         self.good_steps = 0;

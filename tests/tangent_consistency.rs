@@ -45,8 +45,16 @@ fn tangent_error(kind: ElementKind, material: Material, mixed: bool, amplitude: 
     let ndn = if mixed { 3 } else { 2 };
     let dofs = DofMap::new(ndn, &nodal.active, &model.fixed);
     let (pattern, scatter) = Pattern::build(loc.active.iter().map(|&e| mesh.element(e as usize)), mesh.kind.nodes(), &dofs);
-    let inp =
-        AssemblyInput { mesh, particles: &p, materials: &model.materials, located: &loc, scatter: &scatter, mixed, stabilization: 1.0 };
+    let inp = AssemblyInput {
+        mesh,
+        particles: &p,
+        materials: &model.materials,
+        located: &loc,
+        scatter: &scatter,
+        mixed,
+        stabilization: 1.0,
+        ppp: talus::step::PppIntegration::Element,
+    };
     let nn = mesh.n_nodes();
     // A smooth shear + compression field plus a pressure field.
     let mut du: Vec<[f64; 2]> = mesh

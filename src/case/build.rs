@@ -12,7 +12,7 @@ use crate::model::{Model, SideCondition};
 use crate::particles::Particles;
 use crate::particles::generate::{BodyShape, seed_points};
 use crate::particles::quadrature::{QUAD_COUNTS, TRIANGLE_COUNTS};
-use crate::step::{Formulation, StepSettings, TimeScheme};
+use crate::step::{Formulation, PppIntegration, StepSettings, TimeScheme};
 
 /// Time control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -270,6 +270,10 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
         rel_tol: sv.rel_tol,
         abs_tol: sv.abs_tol,
         stabilization: sv.stabilization,
+        ppp: match sv.ppp {
+            PppName::Element => PppIntegration::Element,
+            PppName::Points => PppIntegration::Points,
+        },
         linear_solver: match sv.linear_solver {
             LinearSolverName::Direct => LinearSolverKind::Direct,
             LinearSolverName::Iterative => LinearSolverKind::Iterative,

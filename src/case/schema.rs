@@ -229,6 +229,9 @@ pub struct SolverSpec {
     /// PPP factor: α = stabilization / G.
     #[serde(default = "default_stabilization")]
     pub stabilization: f64,
+    /// Where the PPP term is integrated: "element" (area) or "points".
+    #[serde(default = "default_ppp")]
+    pub ppp: PppName,
     /// Share of the grid (PIC) velocity in the point velocity update, in [0, 1].
     #[serde(default)]
     pub pic_fraction: f64,
@@ -264,6 +267,17 @@ fn default_linear() -> LinearSolverName {
 fn default_newton() -> NewtonName {
     NewtonName::Adaptive
 }
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PppName {
+    Element,
+    Points,
+}
+
+fn default_ppp() -> PppName {
+    PppName::Element
+}
+
 fn default_stabilization() -> f64 {
     1.0
 }

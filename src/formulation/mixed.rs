@@ -27,15 +27,23 @@
 //! the part of the pressure that a stable pair (P1-P0) could not represent, so it is consistent
 //! (zero for an element-wise constant pressure) and needs no tuned length scale. Dohrmann &
 //! Bochev derive α = 1/μ for Stokes flow with viscosity μ; the elastic analogue is α = 1/G, scaled
-//! by the case key `solver.stabilization` (default 1; Kratos' MPM u-p element uses 8 in 2D). In
-//! MPM the element integrals use the material points of the element with their reference
-//! volumes as weights w_p:
+//! by the case key `solver.stabilization` (default 1; Cook's membrane results for other factors
+//! are in docs/verification.md).
+//!
+//! *Where the term is integrated.* Over the element area (default, `ppp = "element"`):
 //!
 //! ```text
-//!   N̄_a = Σ_p w_p N_a(x_p) / Σ_p w_p,      S_ab = Σ_p (α_p w_p) (N_a − N̄_a)(N_b − N̄_b)
+//!   S_ab = α ∫_e (N_a − N̄_a)(N_b − N̄_b) dA,   N̄_a = ∫_e N_a dA / A_e
+//!   (T3: S = α A (3δ_ab − 1)/36; Q4: 2×2 Gauss)
 //! ```
 //!
-//! so a partly filled cell is stabilised over the material it holds.
+//! or with the material points as quadrature (`ppp = "points"`): N̄_a = Σ w N_a / Σ w,
+//! S_ab = Σ_p α_p w_p (N_a − N̄_a)(N_b − N̄_b). The point version vanishes for a node that only
+//! grazes the material (every point of its elements has N_a ≈ 0): its continuity row is then
+//! empty and its pressure — a Lagrange multiplier near incompressibility — undetermined, which
+//! in a granular flow's thin toe grows into pressure spikes and spurious energy. The element
+//! version ties such a node's pressure to its neighbours whatever the point distribution, keeps
+//! the consistency property, and is the default; the point version is kept for comparison.
 //!
 //! Linearisation (node stride 3: u_x, u_y, π):
 //!
@@ -144,6 +152,92 @@ pub fn add_stabilization(
             local.r[a * NDN + 2] -= s[a][b] * pi[b];
             if tangent {
                 local.k[(a * NDN + 2) * nd + b * NDN + 2] -= s[a][b];
+            }
+        }
+    }
+}
+
+/// ∫_e (N_a − N̄_a)(N_b − N̄_b) dA over an element with corners `p` (counter-clockwise).
+pub fn element_projection(p: &[[f64; 2]]) -> [[f64; MAX_NODES]; MAX_NODES] {
+    let mut s = [[0.0; MAX_NODES]; MAX_NODES];
+    match p.len() {
+        3 => {
+            let area = crate::grid::element::polygon_area(p).abs();
+            for a in 0..3 {
+                for b in 0..3 {
+                    s[a][b] = area * (if a == b { 3.0 } else { 0.0 } - 1.0) / 36.0;
+                }
+            }
+        }
+        _ => {
+            let corners = [p[0], p[1], p[2], p[3]];
+            let g = 1.0 / 3f64.sqrt();
+            let mut m = [[0.0; 4]; 4];
+            let mut int_n = [0.0; 4];
+            let mut area = 0.0;
+            for xi in [[-g, -g], [g, -g], [g, g], [-g, g]] {
+                let (n, d) = crate::grid::element::quad_reference(xi);
+                let mut j = [[0.0; 2]; 2];
+                for a in 0..4 {
+                    for r in 0..2 {
+                        for c in 0..2 {
+                            j[r][c] += corners[a][r] * d[a][c];
+                        }
+                    }
+                }
+                let det = (j[0][0] * j[1][1] - j[0][1] * j[1][0]).abs();
+                area += det;
+                for a in 0..4 {
+                    int_n[a] += det * n[a];
+                    for b in 0..4 {
+                        m[a][b] += det * n[a] * n[b];
+                    }
+                }
+            }
+            for a in 0..4 {
+                for b in 0..4 {
+                    s[a][b] = m[a][b] - int_n[a] * int_n[b] / area;
+                }
+            }
+        }
+    }
+    s
+}
+
+/// Add −α S π (and −α S to the tangent) for a precomputed projection matrix S.
+pub fn add_projection(
+    local: &mut Local<'_>,
+    nn: usize,
+    s: &[[f64; MAX_NODES]; MAX_NODES],
+    alpha: f64,
+    pi: &[f64; MAX_NODES],
+    tangent: bool,
+) {
+    let nd = local.ndof;
+    for a in 0..nn {
+        for b in 0..nn {
+            local.r[a * NDN + 2] -= alpha * s[a][b] * pi[b];
+            if tangent {
+                local.k[(a * NDN + 2) * nd + b * NDN + 2] -= alpha * s[a][b];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn element_projection_kills_constants_and_matches_the_triangle_formula() {
+        let tri = [[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]];
+        let s = element_projection(&tri);
+        assert!((s[0][0] - 1.0 * 2.0 / 36.0).abs() < 1e-15 && (s[0][1] + 1.0 / 36.0).abs() < 1e-15);
+        let quad = [[0.0, 0.0], [2.0, 0.1], [1.9, 1.2], [-0.1, 1.0]];
+        for s in [element_projection(&tri), element_projection(&quad)] {
+            // A constant pressure is not penalised: every row sums to zero.
+            for row in s.iter() {
+                assert!(row.iter().sum::<f64>().abs() < 1e-14);
             }
         }
     }

@@ -12,6 +12,7 @@ use crate::grid::{MAX_NODES, Mesh};
 use crate::linalg::{NONE, Scatter};
 use crate::material::{ConstitutiveLaw, Material};
 use crate::particles::Particles;
+use crate::step::settings::PppIntegration;
 use rayon::prelude::*;
 
 /// Elements per parallel task.
@@ -27,6 +28,7 @@ pub struct AssemblyInput<'a> {
     pub mixed: bool,
     /// PPP factor (α = stabilization / G).
     pub stabilization: f64,
+    pub ppp: PppIntegration,
 }
 
 /// Reused storage: element blocks and the points' trial states (in grouped order).
@@ -168,7 +170,15 @@ fn element(
             let g = inp.materials[ps.material[p] as usize].law.shear_modulus();
             mixed::ProjectionPoint { n: loc.shape[p].n, weight: ps.volume0[p], alpha: inp.stabilization / g }
         });
-        mixed::add_stabilization(&mut local, nn, proj, &pi_e, tangent);
+        match inp.ppp {
+            PppIntegration::Points => mixed::add_stabilization(&mut local, nn, proj, &pi_e, tangent),
+            PppIntegration::Element => {
+                // α of the element: the volume-weighted mean of its points' stabilization / G.
+                let (aw, w) = proj.fold((0.0, 0.0), |(aw, w), q| (aw + q.alpha * q.weight, w + q.weight));
+                let s = mixed::element_projection(&inp.mesh.element_coords(e));
+                mixed::add_projection(&mut local, nn, &s, aw / w, &pi_e, tangent);
+            }
+        }
     }
     Ok(())
 }

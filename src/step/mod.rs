@@ -19,7 +19,7 @@ pub mod p2g;
 pub mod settings;
 pub mod time_scheme;
 
-pub use settings::{Formulation, StepSettings, TimeScheme};
+pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme};
 
 use crate::linalg::{DofMap, LinearSolver, Pattern, Scatter, make_solver};
 use crate::material::ConstitutiveLaw;
@@ -32,9 +32,6 @@ use p2g::NodalFields;
 use std::sync::Arc;
 use std::time::Instant;
 use time_scheme::Integrator;
-
-/// Smallest nodal support volume, relative to the largest, that carries a pressure unknown.
-pub const PRESSURE_SUPPORT: f64 = 0.05;
 
 /// Why a step failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -186,13 +183,8 @@ impl Stepper {
 
         let t = Instant::now();
         let ndn = if mixed { 3 } else { 2 };
-        // Mixed: pressure unknowns only on nodes whose support Σ N V₀ is not negligible. A node that
-        // only grazes the body (its element's points have N ≈ 0 there) has an almost empty
-        // continuity row, and its pressure — a Lagrange multiplier near incompressibility — would
-        // be undetermined; it lies outside the body's boundary, so its pressure is zero.
-        let vmax = self.nodal.volume.iter().cloned().fold(0.0, f64::max);
         self.pressure_active.clear();
-        self.pressure_active.extend(self.nodal.active.iter().zip(&self.nodal.volume).map(|(&a, &v)| a && v >= PRESSURE_SUPPORT * vmax));
+        self.pressure_active.extend_from_slice(&self.nodal.active);
         let dofs = DofMap::with_pressure(ndn, &self.nodal.active, &model.fixed, &self.pressure_active);
         let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
@@ -245,6 +237,7 @@ impl Stepper {
                 scatter: &system.scatter,
                 mixed,
                 stabilization: self.settings.stabilization,
+                ppp: self.settings.ppp,
             },
             pattern: &system.pattern,
             eq: &system.eq,

@@ -22,6 +22,16 @@ pub enum TimeScheme {
     QuasiStatic,
 }
 
+/// Where the PPP stabilisation of the mixed formulation is integrated (see
+/// [`crate::formulation::mixed`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PppIntegration {
+    /// Over each element's area (default).
+    Element,
+    /// With the element's material points as quadrature points.
+    Points,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepSettings {
     pub formulation: Formulation,
@@ -34,6 +44,7 @@ pub struct StepSettings {
     pub abs_tol: f64,
     /// PPP stabilisation factor: α = stabilization / G.
     pub stabilization: f64,
+    pub ppp: PppIntegration,
     pub linear_solver: LinearSolverKind,
     /// Reuse the factored tangent while Newton converges fast (see [`super::newton`]).
     pub reuse_tangent: bool,
@@ -53,6 +64,7 @@ impl Default for StepSettings {
             rel_tol: 1e-6,
             abs_tol: 1e-9,
             stabilization: 1.0,
+            ppp: PppIntegration::Element,
             linear_solver: LinearSolverKind::Auto,
             reuse_tangent: true,
             pic_fraction: 0.0,

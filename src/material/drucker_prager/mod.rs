@@ -10,6 +10,11 @@
 //!
 //! Kinematics: F = Fᵉ Fᵖ, carried as the elastic left Cauchy-Green tensor bᵉ = Fᵉ Fᵉᵀ (3×3 in
 //! plane strain, with its out-of-plane component). Tension is positive throughout.
+//!
+//! Mixed formulation: the mean stress a point transmits is the nodal pressure π_h, capped at the
+//! apex and relieved by the point's own opening beyond the tension cut-off (see
+//! `DruckerPrager::transmitted`): beyond the apex the material carries no stress at all, in
+//! either formulation.
 
 pub mod hardening;
 pub mod return_mapping;
@@ -49,6 +54,40 @@ impl DruckerPrager {
         Cone { elastic: &self.elastic, yield_criterion: &self.yield_criterion, hardening: &self.hardening, dilatancy: self.dilatancy }
     }
 
+    /// The largest mean stress the material carries: the apex pressure of the strength at the start
+    /// of the step.
+    fn tension_cut(&self, history: &History) -> f64 {
+        self.yield_criterion.apex_pressure(self.hardening.kappa(history.eps_p))
+    }
+
+    /// Mixed formulation: the mean stress a point transmits (and yields with) given the nodal
+    /// pressure π_h, with its derivatives (∂/∂θ_tr, ∂/∂π_h):
+    ///
+    /// ```text
+    ///   π_t = min(π_cut, π_h + max(K θ_tr − π_cut, 0))
+    /// ```
+    ///
+    /// For a consistent state (K θ ≈ π_h ≤ π_cut) this is π_h. A point whose own volume has
+    /// opened beyond the tension cut-off has its transmitted pressure relieved by that opening,
+    /// down to the cut: otherwise it could go on opening under the compressive pressure
+    /// interpolated from denser neighbours, doing work π_h dθ that no energy accounts for —
+    /// the source of the spurious energy seen at the thin toe of a collapsing column on a
+    /// no-slip base. Continuous (piecewise linear), so Newton keeps converging.
+    pub fn transmitted(&self, be_trial: &Mat3, history: &History, pi_h: f64) -> (f64, f64, f64) {
+        let cut = self.tension_cut(history);
+        let k = self.elastic.bulk;
+        let theta = crate::tensor::volumetric_split(be_trial).0;
+        let opening = k * theta - cut;
+        let relieved = pi_h + opening.max(0.0);
+        if relieved >= cut {
+            (cut, 0.0, 0.0)
+        } else if opening > 0.0 {
+            (relieved, k, 1.0)
+        } else {
+            (pi_h, 0.0, 1.0)
+        }
+    }
+
     fn response(&self, st: &ReturnState) -> Response {
         let pi = if st.mixed { 0.0 } else { st.pi_law };
         let regime = match (st.branch, st.capped) {
@@ -62,34 +101,40 @@ impl DruckerPrager {
 
 impl ConstitutiveLaw for DruckerPrager {
     fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
-        let st = self.cone().return_map(be_trial, history.eps_p, pressure);
+        let cone = self.cone();
+        let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));
+        let st = cone.return_map(be_trial, history.eps_p, transmitted.map(|t| t.0));
         let mut r = self.response(&st);
-        if let Some(p) = pressure {
-            r.tau += eye() * p;
+        if let Some((pt, _, _)) = transmitted {
+            r.tau += eye() * pt;
         }
         r
     }
 
     fn update_with_tangent(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dim: usize) -> (Response, PointTangent) {
         let cone = self.cone();
-        let st = cone.return_map(be_trial, history.eps_p, pressure);
+        let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));
+        let st = cone.return_map(be_trial, history.eps_p, transmitted.map(|t| t.0));
         let mut r = self.response(&st);
+        let (dpt_dtheta, dpt_dp) = transmitted.map(|t| (t.1, t.2)).unwrap_or((0.0, 0.0));
         let mut dtau = Tangent::zeros();
         let mut dpi_law = ScalarTangent::default();
         for k in 0..dim {
             for l in 0..dim {
                 let d = self.elastic.trial_derivative_basis(&st.trial, k, l);
-                let (ds, dpi) = cone.linearise(&st, &d, 0.0);
-                dtau.d[k][l] = if st.mixed { ds } else { ds + eye() * dpi };
+                // Mixed: the transmitted pressure moves with the point's own volume (θ).
+                let dpt = dpt_dtheta * d.dtheta;
+                let (ds, dpi) = cone.linearise(&st, &d, dpt);
+                dtau.d[k][l] = if st.mixed { ds + eye() * dpt } else { ds + eye() * dpi };
                 dpi_law.d[k][l] = dpi;
             }
         }
-        let (dtau_dp, dpi_law_dp) = match pressure {
-            Some(p) => {
-                r.tau += eye() * p;
+        let (dtau_dp, dpi_law_dp) = match transmitted {
+            Some((pt, _, _)) => {
+                r.tau += eye() * pt;
                 let none = ElasticTrialDerivative { dtheta: 0.0, ds: Mat3::zeros(), dmu_bar: 0.0 };
-                let (ds, dpi) = cone.linearise(&st, &none, 1.0);
-                (ds + eye(), dpi)
+                let (ds, dpi) = cone.linearise(&st, &none, dpt_dp);
+                (ds + eye() * dpt_dp, dpi)
             }
             None => (Mat3::zeros(), 0.0),
         };

@@ -77,14 +77,18 @@ proptest! {
         let dp = with(kappa, 0.0, 0.0);
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
         let r = dp.update(&be, &History::virgin(), Some(pi));
-        prop_assert!((r.tau.trace() / 3.0 - pi).abs() <= 1e-9 * pi.abs().max(1.0));
+        // The point yields with and transmits π_t (= π_h unless capped or relieved by opening).
+        let (pt, _, _) = dp.transmitted(&be, &History::virgin(), pi);
+        prop_assert!(pt <= dp.yield_criterion.apex_pressure(kappa) + 1e-12);
+        prop_assert!((r.tau.trace() / 3.0 - pt).abs() <= 1e-9 * pt.abs().max(1.0));
         let f = yield_value(&dp, &r.tau, committed(&dp, &be, &History::virgin(), &r).eps_p);
-        let scale = f_scale(&dp, &r.tau, kappa);
+        // Scale: the terms of f and the trial deviator it was returned from.
+        let scale = f_scale(&dp, &r.tau, kappa) + norm(&dp.elastic.trial(&be).s);
         if r.regime == Regime::Plastic {
             prop_assert!(f.abs() <= 1e-10 * scale, "f = {f}");
         }
-        if pi > dp.yield_criterion.apex_pressure(kappa) {
-            prop_assert!(norm(&dev(&r.tau)) <= 1e-12 * scale, "no deviator is admissible beyond the apex");
+        if pt >= dp.yield_criterion.apex_pressure(kappa) {
+            prop_assert!(norm(&dev(&r.tau)) <= 1e-9 * scale, "no deviator is admissible at the apex");
         }
     }
 
@@ -136,7 +140,9 @@ fn regime_states() -> Vec<(&'static str, Mat3, Option<f64>, Regime)> {
         ("apex", b_of([[1.02, 0.05], [0.0, 1.01]]), None, Regime::Apex),
         ("mixed elastic", b_of([[0.99, 0.001], [0.0, 0.98]]), Some(-3e3), Regime::Elastic),
         ("mixed cone", b_of([[0.99, 0.15], [0.02, 0.97]]), Some(-2e3), Regime::Plastic),
-        ("mixed apex", b_of([[0.99, 0.15], [0.02, 0.97]]), Some(500.0), Regime::Apex),
+        // Own volume opened (K θ_tr ≈ 320 Pa above the cut) under a compressive nodal pressure:
+        // the transmitted pressure is relieved by the opening.
+        ("mixed opened", b_of([[1.002, 0.15], [0.0, 1.0]]), Some(-2e3), Regime::Apex),
     ]
 }
 

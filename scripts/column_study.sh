@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The granular column collapse study (issue #5, docs/column-study.md): every run, figure and table.
+#   scripts/column_study.sh            # all parts (about 2 hours on 2 cores)
+#   scripts/column_study.sh seed mesh  # some parts: seed mesh ratios dt figures
+# Runs that already finished (summary.json says so) are not repeated. Output: out/study/,
+# figures and tables: docs/study/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+T=./target/release/talus
+OUT=out/study
+DOC=docs/study
+mkdir -p "$OUT" "$DOC"
+parts=("$@")
+[ ${#parts[@]} -eq 0 ] && parts=(seed mesh ratios dt figures)
+want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
+
+# run NAME CASE [--set ...]: run unless already finished
+run() {
+  local name=$1 case=$2; shift 2
+  if [ -f "$OUT/$name/summary.json" ] && grep -q '"finished": true' "$OUT/$name/summary.json"; then
+    echo "== $name: done"; return
+  fi
+  echo "== $name"
+  $T run "$case" --out "$OUT/$name" --quiet "$@" | tail -n 8
+}
+
+if want seed; then
+  # Seed resolution (Tables 1-2), both formulations, to rest.
+  for f in irreducible mixed; do
+    run "seed_$f" cases/column_collapse.toml --set solver.formulation=$f
+  done
+fi
+
+if want mesh; then
+  # Mesh convergence at the seed's dt: 0.016 and 0.008 m (0.004 m is the seed run).
+  for h in 0.016 0.008; do
+    for f in irreducible mixed; do
+      run "mesh_${h}_$f" cases/column_collapse.toml --set grid.cell_size=$h --set solver.formulation=$f \
+        --set grid.min=[-0.448,0.0] --set grid.max=[0.448,0.208]
+    done
+  done
+fi
+
+if want ratios; then
+  # Wall case at aspect ratios a = h0/l0 (l0 = 0.1 m), 0.008 m cells, dt = 1e-4 s.
+  for a in 0.5 1 1.5 2 3; do
+    h0=$(python3 -c "print(round($a * 0.1, 6))")
+    for f in irreducible mixed; do
+      run "ratio_${a}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f \
+        --set grid.cell_size=0.008 --set grid.max=[1.0,0.32] --set bodies.0.max=[0.1,$h0] \
+        --set scales.height=$h0 --set solver.dt=1e-4 --set solver.end_time=1.2 --set output.every=0.008
+    done
+  done
+fi
+
+if want dt; then
+  # Time step study on the wall case at the seed resolution (22,800 points).
+  for dt in 1e-5 1e-4 5e-4 1e-3 2e-3; do
+    for f in irreducible mixed; do
+      run "dt_${dt}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --set solver.dt=$dt \
+        --set output.every=0.008 --set solver.end_time=0.6
+    done
+  done
+fi
+
+if want figures; then
+  $T plot "$OUT/seed_irreducible" > /dev/null
+  $T plot "$OUT/seed_mixed" > /dev/null
+  $T compare "$OUT/seed_irreducible" "$OUT/seed_mixed" --out "$DOC/seed" --at 0,0.2,0.4,0.6,0.8
+  $T compare "$OUT"/mesh_0.016_irreducible "$OUT"/mesh_0.008_irreducible "$OUT"/seed_irreducible \
+             "$OUT"/mesh_0.016_mixed "$OUT"/mesh_0.008_mixed "$OUT"/seed_mixed --out "$DOC/mesh" --table-only
+  $T compare "$OUT"/ratio_*_mixed "$OUT"/ratio_*_irreducible --out "$DOC/ratios" --table-only --laws
+  $T compare "$OUT"/dt_*_irreducible "$OUT"/dt_*_mixed --out "$DOC/dt" --table-only
+fi
