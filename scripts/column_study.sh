@@ -7,10 +7,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-T=./target/release/talus
 OUT=out/study
 DOC=docs/study
 mkdir -p "$OUT" "$DOC"
+# A private copy of the binary: rebuilding during a long study does not change its runs.
+cp target/release/talus "$OUT/talus"
+T=$OUT/talus
 parts=("$@")
 [ ${#parts[@]} -eq 0 ] && parts=(seed mesh ratios dt figures)
 want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }

@@ -71,6 +71,24 @@ enum Command {
         #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
         at: Vec<f64>,
     },
+    /// Compare runs: the seed's Fig. 2 layout (rows: runs, columns: times), curves, a table.
+    Compare {
+        /// Output folders of the runs.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where the figures and table.md go.
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
+        /// Times of the configuration panels (T, or seconds without [scales]).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
+        at: Vec<f64>,
+        /// Only curves and the table.
+        #[arg(long)]
+        table_only: bool,
+        /// Tabulate against the experimental runout and height laws (aspect-ratio study).
+        #[arg(long)]
+        laws: bool,
+    },
     /// Time the phases of a Newton iteration on ~20k and ~80k unknowns.
     Bench {
         /// Cells per side of the square benchmark grids.
@@ -228,6 +246,12 @@ fn real_main() -> anyhow::Result<()> {
         Command::Plot { dir, at } => {
             for f in talus::plot::report::plot_run(&dir, &at).map_err(anyhow::Error::msg)? {
                 println!("wrote {}", f.display());
+            }
+        }
+        Command::Compare { dirs, out, at, table_only, laws } => {
+            let opts = talus::plot::report::CompareOptions { at, table_only, laws };
+            for f in talus::plot::report::compare(&dirs, &out, &opts).map_err(anyhow::Error::msg)? {
+                eprintln!("wrote {}", f.display());
             }
         }
         Command::Bench { sizes, steps, iterative } => {

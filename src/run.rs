@@ -85,6 +85,8 @@ pub struct ColumnSummary {
     pub height_ratio: f64,
     /// Free-surface height at the original upper corners (m).
     pub corner_heights: Vec<f64>,
+    /// Free-surface turning angle at the points that started at the corners (degrees).
+    pub corner_angles: Vec<f64>,
     /// Mirror asymmetry of the deposit (free columns): ∫|t(x) − t(−x)| / ∫ t.
     pub asymmetry: Option<f64>,
 }
@@ -107,6 +109,7 @@ fn column_summary(sim: &Simulation, rest: Option<f64>) -> Option<ColumnSummary> 
         max_height: m.max_height,
         height_ratio: m.max_height / geo.length,
         corner_heights: m.corner_heights,
+        corner_angles: m.corner_angles,
         asymmetry: asym,
     })
 }
@@ -139,6 +142,10 @@ fn row(sim: &Simulation, e0: &Energies, since: (u64, u64), wall: f64) -> Row {
         for (k, h) in m.corner_heights.iter().enumerate() {
             columns.push(format!("corner_height_{}", k + 1));
             values.push(*h);
+        }
+        for (k, a) in m.corner_angles.iter().enumerate() {
+            columns.push(format!("corner_angle_{}", k + 1));
+            values.push(*a);
         }
     }
     columns.extend(

@@ -328,8 +328,14 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
                 density: model.materials[0].density,
                 bin: 0.5 * g.cell_size,
                 rest_fraction: col.rest_fraction,
+                corner_points: Vec::new(),
+                cell: g.cell_size,
             })
         }
     };
+    let mut column = column;
+    if let Some(col) = column.as_mut() {
+        col.track_corners(&particles);
+    }
     Ok(Built { model, particles, settings, control, scales, column, body_names })
 }

@@ -2,17 +2,23 @@
 //! corners, and rest.
 //!
 //! Definitions (every quantity from the material points, per output step):
-//! - **thickness profile**: the points are binned in x (bins of half a grid cell); the local
-//!   thickness of a bin is its mass / (ρ₀ × bin width) — the height the material would have at
-//!   its reference density, insensitive to scattered points;
-//! - **front** (right or left): starting from the column's initial edge, the outermost bin edge
-//!   reached through bins of thickness ≥ `t_min` = 1% of h₀ without a gap — a toe thinner than
-//!   1.5 mm (for h₀ = 0.15 m) or material detached ahead of it does not count;
+//! - **surface profile**: the points are binned in x (bins of half a grid cell); the free surface
+//!   over a bin is its highest point;
+//! - **front** (right or left): the abscissa beyond which lies only [`FRONT_FRACTION`] = 0.2% of
+//!   the mass on that side (of the column's centre line; all the mass for a wall column) — the
+//!   farthest x with material, ignoring a thin spray or stray points ahead of the toe; a mass
+//!   quantile, so it moves continuously;
 //! - **maximum height**: the highest point above the base;
 //! - **corner height**: the top of the material (highest point) in the bin just inside each
 //!   original upper corner (the bin ending at a right corner, starting at a left one) — the seed's
 //!   locking signature: a corner that survives keeps its height there; it falls as the corner is
 //!   eroded (0 when no material is left there);
+//! - **corner angle**: the material point that starts nearest each upper corner is followed; the
+//!   turning angle of the free surface (top of the material per bin) at its current abscissa,
+//!   atan(slope inside) − atan(slope outside) over two cells each side, in degrees: close to 90°
+//!   for the intact corner (atan(h₀/2 cells)), falling towards the deposit's local curvature once
+//!   the corner is rounded off —
+//!   the seed's Fig. 2 observation, made a number;
 //! - **rest**: the grid's kinetic energy Σ ½ m_I |v_I|² (the resolved motion; the points can keep
 //!   velocity the grid does not see, see [`crate::step::g2p`]) has fallen below `rest_fraction` ×
 //!   the potential energy released
@@ -21,6 +27,9 @@
 //!   zero, are not taken for rest).
 
 use crate::particles::Particles;
+
+/// Mass fraction of a side allowed beyond its front.
+pub const FRONT_FRACTION: f64 = 0.002;
 
 /// The geometry a column's measurements refer to.
 #[derive(Clone, Debug, PartialEq)]
@@ -36,12 +45,16 @@ pub struct ColumnGeometry {
     pub height: f64,
     /// l₀: the reference length (half-width of a free column, length of a wall column).
     pub length: f64,
-    /// Reference density ρ₀ for the thickness profile.
+    /// Reference density ρ₀ of the material.
     pub density: f64,
     /// Bin width (half the grid cell).
     pub bin: f64,
     /// Stop when kinetic energy < rest_fraction × released potential energy (0: never).
     pub rest_fraction: f64,
+    /// The point that started nearest each corner (set by [`ColumnGeometry::track_corners`]).
+    pub corner_points: Vec<usize>,
+    /// Grid cell size (the window of the corner angle is two cells).
+    pub cell: f64,
 }
 
 /// Measurements at one instant.
@@ -51,9 +64,21 @@ pub struct ColumnState {
     pub front_left: Option<f64>,
     pub max_height: f64,
     pub corner_heights: Vec<f64>,
+    /// Turning angle of the free surface at each tracked corner point (degrees).
+    pub corner_angles: Vec<f64>,
 }
 
 impl ColumnGeometry {
+    /// Pick the points that start nearest each original upper corner (x_c, base + h₀).
+    pub fn track_corners(&mut self, p: &Particles) {
+        let top = self.base + self.height;
+        self.corner_points = self
+            .corners
+            .iter()
+            .map(|&c| (0..p.len()).min_by(|&a, &b| dist2(p.x[a], [c, top]).partial_cmp(&dist2(p.x[b], [c, top])).unwrap()).unwrap_or(0))
+            .collect();
+    }
+
     /// Relative runout (L_f − l₀)/l₀ of a front measured from its initial edge.
     pub fn runout(&self, front: f64, edge: f64) -> f64 {
         (front - edge).abs() / self.length
@@ -82,30 +107,29 @@ impl ColumnGeometry {
             top[b] = top[b].max(p.x[i][1]);
             max_height = max_height.max(p.x[i][1] - self.base);
         }
-        let t_min = 0.01 * self.height;
-        let thick = |b: usize| mass[b] / (self.density * self.bin) >= t_min;
-        let edge_x = |b: usize| (b as i64 + first) as f64 * self.bin;
-        let walk = |start: f64, dir: i64| -> Option<f64> {
-            let mut b = bin_of(start.clamp(lo, hi)) as i64;
-            // Move inward to the first thick bin, then outward while bins stay thick.
-            let mut guard = 0;
-            while (b < 0 || b >= nb as i64 || !thick(b as usize)) && guard < 8 {
-                b -= dir;
-                guard += 1;
-            }
-            if b < 0 || b >= nb as i64 || !thick(b as usize) {
-                return None;
-            }
-            while b + dir >= 0 && b + dir < nb as i64 && thick((b + dir) as usize) {
-                b += dir;
-            }
-            Some(if dir > 0 { edge_x(b as usize + 1) } else { edge_x(b as usize) })
-        };
         let centre = match (self.left_edge, self.right_edge) {
             (Some(l), Some(r)) => 0.5 * (l + r),
             (None, Some(r)) => r - self.length,
             (Some(l), None) => l + self.length,
             (None, None) => 0.0,
+        };
+        // Fronts: mass quantiles of x on each side of the centre line.
+        let front = |side: f64| -> Option<f64> {
+            let mut pts: Vec<(f64, f64)> =
+                (0..p.len()).filter(|&i| (p.x[i][0] - centre) * side >= 0.0).map(|i| ((p.x[i][0] - centre) * side, p.mass[i])).collect();
+            if pts.is_empty() {
+                return None;
+            }
+            pts.sort_by(|a, b| b.0.partial_cmp(&a.0).unwrap());
+            let total: f64 = pts.iter().map(|q| q.1).sum();
+            let mut beyond = 0.0;
+            for (d, m) in pts {
+                beyond += m;
+                if beyond > FRONT_FRACTION * total {
+                    return Some(centre + side * d);
+                }
+            }
+            None
         };
         let corner_heights = self
             .corners
@@ -119,11 +143,36 @@ impl ColumnGeometry {
                 if t.is_finite() { (t - self.base).max(0.0) } else { 0.0 }
             })
             .collect();
+        // Free surface as a function of x: the top of the material in the bin (NaN where empty).
+        let surface = |x: f64| -> f64 {
+            if x < lo || x > hi {
+                return f64::NAN;
+            }
+            let t = top[bin_of(x)];
+            if t.is_finite() { t } else { f64::NAN }
+        };
+        let w = 2.0 * self.cell;
+        let corner_angles = self
+            .corner_points
+            .iter()
+            .filter(|&&i| i < p.len())
+            .map(|&i| {
+                let x = p.x[i][0];
+                let out = if x >= centre { 1.0 } else { -1.0 };
+                let (h_in, h_0, h_out) = (surface(x - out * w), surface(x), surface(x + out * w));
+                let h_out = if h_out.is_nan() { self.base } else { h_out };
+                if h_in.is_nan() || h_0.is_nan() {
+                    return f64::NAN;
+                }
+                ((h_0 - h_in) / w).atan().to_degrees() - ((h_out - h_0) / w).atan().to_degrees()
+            })
+            .collect();
         ColumnState {
-            front_right: self.right_edge.and_then(|e| walk(e, 1)),
-            front_left: self.left_edge.and_then(|e| walk(e, -1)),
+            front_right: self.right_edge.and_then(|_| front(1.0)),
+            front_left: self.left_edge.and_then(|_| front(-1.0)),
             max_height,
             corner_heights,
+            corner_angles,
         }
     }
 
@@ -136,7 +185,11 @@ impl ColumnGeometry {
     }
 }
 
-/// Mirror asymmetry of the thickness profile about x = `centre`: ∫|t(x) − t(2c − x)| dx / ∫ t dx
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+/// Mirror asymmetry of the mass distribution about x = `centre`: ∫|m(x) − m(2c − x)| dx / ∫ m dx
 /// (0 for a symmetric deposit).
 pub fn asymmetry(p: &Particles, centre: f64, bin: f64) -> f64 {
     let mut left = std::collections::BTreeMap::<i64, f64>::new();
@@ -182,19 +235,30 @@ mod tests {
             density: 1000.0,
             bin: 0.002,
             rest_fraction: 1e-3,
+            corner_points: vec![],
+            cell: 0.004,
         };
         let mut p = strip(-0.2, 0.25, 0.05, 400);
-        // A detached clump far ahead must not move the front.
-        p.push([0.4, 0.01], 1e-4, 1000.0, [0.0, 0.0], 0, 0);
+        // A stray point far ahead (0.01% of the side's mass) must not move the front.
+        p.push([0.4, 0.01], 1e-6, 1000.0, [0.0, 0.0], 0, 0);
         let m = geo.measure(&p);
-        assert!((m.front_right.unwrap() - 0.25).abs() <= 0.002 + 1e-12, "{:?}", m.front_right);
-        assert!((m.front_left.unwrap() + 0.2).abs() <= 0.002 + 1e-12, "{:?}", m.front_left);
+        // The 0.2% quantile of a uniform strip sits 0.2% of its length inside its end.
+        assert!((m.front_right.unwrap() - 0.25).abs() <= 0.002 * 0.25 + 0.0012, "{:?}", m.front_right);
+        assert!((m.front_left.unwrap() + 0.2).abs() <= 0.002 * 0.2 + 0.0012, "{:?}", m.front_left);
         assert!((m.max_height - 0.05).abs() < 0.002);
         assert!((m.corner_heights[0] - 0.05).abs() < 0.002, "the corner at the very edge is sampled inside");
         assert!((m.corner_heights[1] - 0.05).abs() < 0.002 && m.corner_heights[2] == 0.0);
         assert!((geo.runout(0.28, 0.1) - 1.8).abs() < 1e-12);
         assert!(asymmetry(&strip(-0.2, 0.2, 0.05, 400), 0.0, 0.004) < 1e-9);
         assert!(asymmetry(&p, 0.0, 0.004) > 0.05);
+        // The corner of a rectangle: flat top, vertical side: the outer window sees the drop to the
+        // base, atan(h / 2 cells) = 80.9° here (87° for the seed column at 4 mm cells).
+        let mut g2 = geo.clone();
+        g2.corners = vec![0.25];
+        g2.height = 0.05;
+        g2.track_corners(&p);
+        let a = g2.measure(&p).corner_angles[0];
+        assert!((a - (0.05f64 / 0.008).atan().to_degrees()).abs() < 2.0, "corner angle {a}");
         assert!(geo.quiet(&m, 1e-4, 1.0) && !geo.quiet(&m, 1e-2, 1.0) && !geo.quiet(&m, 0.0, 0.0));
         let still = geo.measure(&strip(-0.1, 0.1, 0.15, 200));
         assert!(!geo.quiet(&still, 0.0, 1.0), "an unmoved column is not at rest, it has not started");

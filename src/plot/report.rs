@@ -113,10 +113,11 @@ pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
 /// Curves of one or several runs against their clock.
 pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
-    let groups: [(&str, &str, &[&str]); 3] = [
-        ("energy", "energy (J/m)", &["kinetic_energy", "strain_energy"]),
-        ("runout", "front position (m)", &["front_right", "front_left"]),
-        ("heights", "height (m)", &["max_height", "corner_left_height", "corner_right_height"]),
+    let groups: [(&str, &str, &[&str]); 4] = [
+        ("corner_angle", "corner angle (degrees)", &["corner_angle_2", "corner_angle_1"]),
+        ("energy", "energy (J/m)", &["kinetic_energy", "grid_kinetic_energy", "strain_energy"]),
+        ("runout", "relative runout (L − l₀)/l₀", &["runout_right", "runout_left"]),
+        ("heights", "height (m)", &["max_height", "corner_height_1", "corner_height_2"]),
     ];
     for (name, ylabel, cols) in groups {
         let mut cs = Vec::new();
@@ -140,5 +141,204 @@ pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, Stri
         curves(&path, &format!("{ylabel} against {}", runs[0].clock_name()), runs[0].clock_name(), ylabel, &cs, &[])?;
         written.push(path);
     }
+    Ok(written)
+}
+
+/// What `talus compare` draws and tabulates.
+pub struct CompareOptions {
+    /// Snapshot clocks (T, or seconds without scales) for the configuration panels.
+    pub at: Vec<f64>,
+    /// Only the table (and curves), no configuration panels.
+    pub table_only: bool,
+    /// Add the experimental runout and height laws (aspect-ratio study).
+    pub laws: bool,
+}
+
+/// A summary.json read back (only what the tables use).
+fn summary(dir: &Path) -> serde_json::Value {
+    std::fs::read_to_string(dir.join("summary.json")).ok().and_then(|s| serde_json::from_str(&s).ok()).unwrap_or(serde_json::Value::Null)
+}
+
+fn case_value(dir: &Path, path: &[&str]) -> Option<f64> {
+    let text = std::fs::read_to_string(dir.join("case.toml")).ok()?;
+    let mut v: toml::Value = toml::from_str(&text).ok()?;
+    for p in path {
+        v = v.get(p)?.clone();
+    }
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+/// Linear interpolation of a time-series column at clock value `at`.
+fn series_at(run: &RunOutput, column: &str, at: f64) -> Option<f64> {
+    let x = run.series.column("T").or_else(|| run.series.column("time"))?;
+    let y = run.series.column(column)?;
+    if x.is_empty() || at > *x.last().unwrap() + 1e-9 {
+        return None;
+    }
+    Some(interp(&x, &y, at))
+}
+
+/// Experimental laws of benchmarks.md (Lajeunesse et al. 2005; Lube et al. 2005, as summarised
+/// by Kumar 2015): relative runout and final height against the aspect ratio a.
+pub fn runout_law(a: f64) -> f64 {
+    if a <= 2.3 { 1.2 * a } else { 1.9 * a.powf(2.0 / 3.0) }
+}
+
+/// (low, high) of the final-height law: H_f/l₀ ≈ a for a ≲ 0.7, a^(1/3) … a^0.4 above.
+pub fn height_law(a: f64) -> (f64, f64) {
+    if a <= 0.7 { (a, a) } else { (a.powf(1.0 / 3.0), a.powf(0.4)) }
+}
+
+fn fmt(v: Option<f64>, digits: usize) -> String {
+    v.map(|x| format!("{x:.digits$}")).unwrap_or_else(|| "–".into())
+}
+
+/// `talus compare`: figures and a markdown table for several runs; returns the files written.
+pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Vec<PathBuf>, String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let runs: Vec<RunOutput> = dirs.iter().map(|d| RunOutput::open(d)).collect::<Result<_, _>>()?;
+    let label = |r: &RunOutput| format!("{} ({})", r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(), r.label);
+    let mut written = Vec::new();
+
+    if !opts.table_only {
+        let want: Vec<Option<f64>> = opts.at.iter().map(|&c| Some(c)).collect();
+        let snaps: Vec<Vec<(f64, Snapshot)>> = runs.iter().map(|r| r.pick(&want)).collect::<Result<_, _>>()?;
+        let all: Vec<&Snapshot> = snaps.iter().flatten().map(|s| &s.1).collect();
+        let (xr, yr) = frame(&all);
+        for (field, flabel) in FIELDS {
+            let c = Colouring { field: field.into(), label: flabel.into(), range: field_range(&all, field) };
+            let panels: Vec<Vec<Panel<'_>>> = runs
+                .iter()
+                .zip(&snaps)
+                .map(|(r, row)| {
+                    row.iter()
+                        .map(|(clk, s)| Panel { snapshot: s, caption: format!("{} — {} = {clk:.2}", r.label, r.clock_name()) })
+                        .collect()
+                })
+                .collect();
+            let path = out.join(format!("configurations_{field}.png"));
+            configurations(
+                &path,
+                &format!("Configurations coloured by {flabel} (rows: runs; columns: {})", runs[0].clock_name()),
+                &panels,
+                &c,
+                xr,
+                yr,
+            )?;
+            written.push(path);
+        }
+    }
+    let refs: Vec<&RunOutput> = runs.iter().collect();
+    written.extend(plot_curves(&refs, out)?);
+
+    // The table.
+    let mut md = String::new();
+    let t_ref = 0.8;
+    if opts.laws {
+        md.push_str(
+            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | steps | wall s |\n|---|---|---|---|---|---|---|---|---|\n",
+        );
+    } else {
+        md.push_str(&format!(
+            "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | rest T | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        ));
+    }
+    let mut law_points: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
+    for r in &runs {
+        let s = summary(&r.dir);
+        let col = &s["column"];
+        let num = |v: &serde_json::Value| v.as_f64();
+        let a = case_value(&r.dir, &["scales", "height"]).zip(case_value(&r.dir, &["scales", "length"])).map(|(h, l)| h / l);
+        if opts.laws {
+            let a0 = a.unwrap_or(f64::NAN);
+            let (lo, hi) = height_law(a0);
+            md.push_str(&format!(
+                "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} |\n",
+                label(r),
+                a0,
+                fmt(num(&col["runout_right"]), 2),
+                runout_law(a0),
+                fmt(num(&col["height_ratio"]), 3),
+                lo,
+                hi,
+                fmt(num(&col["rest_dimensionless_time"]), 2),
+                s["steps"],
+                fmt(num(&s["wall_seconds"]), 0)
+            ));
+            let entry = match law_points.iter_mut().find(|e| e.0 == r.label) {
+                Some(e) => e,
+                None => {
+                    law_points.push((r.label.clone(), Vec::new(), Vec::new()));
+                    law_points.last_mut().unwrap()
+                }
+            };
+            if let (Some(ro), Some(h)) = (num(&col["runout_right"]), num(&col["height_ratio"])) {
+                entry.1.push((a0, ro));
+                entry.2.push((a0, h));
+            }
+        } else {
+            let corner = |k: usize| series_at(r, &format!("corner_height_{k}"), t_ref);
+            let corners = [corner(1), corner(2)].iter().flatten().map(|v| format!("{v:.4}")).collect::<Vec<_>>().join(" / ");
+            let angle = |k: usize| series_at(r, &format!("corner_angle_{k}"), t_ref);
+            let angles = [angle(1), angle(2)].iter().flatten().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" / ");
+            md.push_str(&format!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                label(r),
+                fmt(case_value(&r.dir, &["grid", "cell_size"]), 4),
+                case_value(&r.dir, &["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
+                s["particles"],
+                fmt(num(&col["runout_right"]), 2),
+                fmt(num(&col["runout_left"]), 2),
+                fmt(num(&col["height_ratio"]), 3),
+                if corners.is_empty() { "–".into() } else { corners },
+                if angles.is_empty() { "–".into() } else { angles },
+                fmt(series_at(r, "front_right", t_ref), 4),
+                fmt(num(&col["rest_dimensionless_time"]), 2),
+                s["steps"],
+                fmt(num(&s["mean_iterations_per_step"]), 2),
+                s["step_cuts"],
+                fmt(num(&s["wall_seconds"]), 0)
+            ));
+        }
+    }
+    if opts.laws && !law_points.is_empty() {
+        let a_grid: Vec<f64> = (1..=60).map(|k| 0.05 * k as f64).collect();
+        let mut cs = vec![Curve {
+            name: "experiments (Lajeunesse et al. 2005)".into(),
+            points: a_grid.iter().map(|&a| (a, runout_law(a))).collect(),
+            colour: 5,
+            dashed: true,
+        }];
+        for (i, (name, ro, _)) in law_points.iter().enumerate() {
+            cs.push(Curve { name: format!("talus {name}"), points: ro.clone(), colour: i, dashed: false });
+        }
+        let path = out.join("runout_vs_a.png");
+        curves(&path, "Relative runout against aspect ratio", "a = h₀/l₀", "(L_f − l₀)/l₀", &cs, &[])?;
+        written.push(path);
+        let mut hs = vec![
+            Curve {
+                name: "experiments, low (a^1/3)".into(),
+                points: a_grid.iter().map(|&a| (a, height_law(a).0)).collect(),
+                colour: 5,
+                dashed: true,
+            },
+            Curve {
+                name: "experiments, high (a^0.4)".into(),
+                points: a_grid.iter().map(|&a| (a, height_law(a).1)).collect(),
+                colour: 4,
+                dashed: true,
+            },
+        ];
+        for (i, (name, _, h)) in law_points.iter().enumerate() {
+            hs.push(Curve { name: format!("talus {name}"), points: h.clone(), colour: i, dashed: false });
+        }
+        let path = out.join("height_vs_a.png");
+        curves(&path, "Final height against aspect ratio", "a = h₀/l₀", "H_f/l₀", &hs, &[])?;
+        written.push(path);
+    }
+    let path = out.join("table.md");
+    std::fs::write(&path, &md).map_err(|e| format!("{}: {e}", path.display()))?;
+    print!("{md}");
+    written.push(path);
     Ok(written)
 }

@@ -19,6 +19,11 @@
 //! exactly those of full Newton whenever reuse would slow it down. At small Δt the tangent is
 //! dominated by M/(β Δt²) and barely changes within a step: a step then costs one tangent and one
 //! or two residuals instead of a tangent per iterate. `full` assembles the tangent every time.
+//!
+//! Line search: a Newton step that does not lower the residual norm (a Drucker-Prager point
+//! switching regime, say) is halved, up to [`MAX_BACKTRACKS`] times, before it is accepted. This
+//! breaks the cycles that iterates otherwise fall into around the kinks of the plastic
+//! response, at the cost of one residual evaluation per halving.
 
 use super::StepError;
 use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
@@ -31,6 +36,9 @@ use std::time::Instant;
 
 /// Residual reduction per iteration below which the factored tangent is kept.
 pub const REUSE_RATIO: f64 = 0.05;
+
+/// Halvings of a Newton step that raised the residual.
+pub const MAX_BACKTRACKS: usize = 4;
 
 /// Free equation → (node, component); component 2 is the pressure.
 pub type Equation = (u32, u8);
@@ -62,6 +70,8 @@ pub struct NewtonReport {
     pub linear_iterations: usize,
     /// Tangents assembled and factored.
     pub tangents: usize,
+    /// Step halvings of the line search.
+    pub backtracks: usize,
     pub analysed: bool,
     pub assemble_s: f64,
     pub solve_s: f64,
@@ -97,6 +107,8 @@ pub fn solve(
     let mut prev = f64::INFINITY;
     let mut it = 0;
     let mut tangent = true;
+    let mut applied = 1.0;
+    let mut backtracks = 0;
     loop {
         let t0 = Instant::now();
         assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values)
@@ -136,6 +148,22 @@ pub fn solve(
         }
         let _ = fm;
         let converged = res <= (s.rel_tol * scale).max(s.abs_tol);
+        if it > 0 && !converged && !(res < prev) && backtracks < MAX_BACKTRACKS {
+            // The full step raised the residual (or produced NaN): halve it and look again.
+            let next = 0.5 * applied;
+            for (g, &(node, c)) in inp.eq.iter().enumerate() {
+                let d = (next - applied) * work.delta[g];
+                if c < 2 {
+                    du[node as usize][c as usize] += d;
+                } else {
+                    pi[node as usize] += d;
+                }
+            }
+            applied = next;
+            backtracks += 1;
+            rep.backtracks += 1;
+            continue;
+        }
         if !tangent && !converged && res > REUSE_RATIO * prev && res.is_finite() {
             // Reuse is not paying off: assemble this iterate again with its tangent.
             reuse = false;
@@ -159,6 +187,8 @@ pub fn solve(
             break;
         }
         prev = res;
+        applied = 1.0;
+        backtracks = 0;
         let t1 = Instant::now();
         if tangent {
             let a = SystemMatrix { pattern: inp.pattern, values: &work.values, symmetric: inp.symmetric };

@@ -25,11 +25,16 @@
 //! **Tension cut-off.** A cohesionless granular material cannot carry a mean tension, and with a
 //! plastically incompressible flow no return along ∂G/∂τ can bring a trial state with
 //! π_tr > π_apex back to the cone. The law therefore caps its volumetric response at the apex,
-//! π_law = min(K θ, π_apex(κ_n)) (κ_n: strength at the start of the step), and commits
-//! Jᵉ = exp(π_law/K): the volume opened beyond the apex is treated as separation, not as stored
-//! elastic strain. For κ = 0 the point is then stress free — what happens at the free surface of
-//! a collapsing column. The cap is continuous in the trial state, and its tangent is zero, so
-//! Newton needs no special treatment (the inertia term keeps the system regular).
+//! π_law = min(K θ, π_apex(κ_n)) (κ_n: strength at the start of the step): a point opened beyond
+//! the apex is stress free (for κ = 0) — what happens at the free surface of a collapsing column.
+//! The opening is *remembered*: Jᵉ is committed uncapped (θ = θ_tr − √3 μ_ψ Δγ), so a point that
+//! has dilated stays stress free until it has been compressed back to the apex, like grains that
+//! must come into contact again before they carry load (and Jᵉ = J holds exactly for μ_ψ = 0).
+//! Resetting Jᵉ to the apex instead would let a dilute point (J ≫ 1) carry compression as soon
+//! as it is compressed slightly; in the mixed formulation that fed a spurious spray of points
+//! along a no-slip base (measured: runout 3.45 against 2.5 with memory on the quick column).
+//! The cap is continuous in the trial state, and its tangent is zero, so Newton needs no special
+//! treatment (the inertia term keeps the system regular).
 //!
 //! **Linearisation.** Along a spatial direction l (and, in the mixed form, a pressure change
 //! δπ_h), with δs_tr, δμ̄, δθ_tr from the elastic trial:
@@ -185,7 +190,9 @@ impl Cone<'_> {
         }
         let shat = s / self.elastic.shear;
         let bbar = shat + eye() * unit_determinant_shift(&shat, 1.0);
-        let theta = pi_law / self.elastic.bulk;
+        let _ = pi_law;
+        // Jᵉ keeps the opening (see the module notes): θ = θ_tr − √3 μ_ψ Δγ, capped or not.
+        let theta = crate::tensor::volumetric_split(be_trial).0 - SQRT3 * self.dilatancy * dgamma;
         (bbar * (2.0 / 3.0 * theta).exp(), eps_new)
     }
 }

@@ -170,21 +170,24 @@ fn tangent_matches_central_differences_in_every_regime() {
 }
 
 #[test]
-fn cohesionless_tension_is_stress_free() {
+fn cohesionless_tension_is_stress_free_and_remembered() {
     // Seed sand, trial state in volumetric tension: the cut-off leaves no stress at all, and the
-    // committed elastic volume is reset (Jᵉ = 1) instead of storing the opening as strain.
+    // opening is remembered (Jᵉ = J = 1.0815): the point stays stress free when compressed by
+    // less than its opening, and carries compression only once it has closed.
     let dp = seed_sand();
     let be = b_of([[1.05, 0.1], [0.0, 1.03]]);
     let r = dp.update(&be, &History::virgin(), None);
     assert_eq!(r.regime, Regime::Apex);
     assert!(norm(&r.tau) < 1e-12, "τ = {}", r.tau);
     let h = committed(&dp, &be, &History::virgin(), &r);
-    assert!((h.be.determinant() - 1.0).abs() < 1e-12);
+    assert!((h.be.determinant().sqrt() - 1.05 * 1.03).abs() < 1e-12, "Jᵉ = {}", h.be.determinant().sqrt());
     assert!(h.eps_p > 0.0);
-    // Re-compressing from that state is elastic until the cone is reached again.
-    let f = plane([[1.0, 0.0], [0.0, 0.99]]);
-    let r2 = dp.update(&push(&f, &h.be), &h, None);
-    assert!(r2.tau.trace() < 0.0);
+    let closing = |lambda: f64| {
+        let f = plane([[1.0, 0.0], [0.0, lambda]]);
+        dp.update(&push(&f, &h.be), &h, None).tau.trace() / 3.0
+    };
+    assert_eq!(closing(0.99), 0.0, "compressed by 1% of a 8% opening: still open");
+    assert!(closing(0.9) < 0.0, "compressed beyond the opening: in contact again");
 }
 
 #[test]

@@ -1,0 +1,67 @@
+//! The granular column collapse (issue #5) on the quick variant of the seed's case: what must
+//! hold for any run (mass, no lost point, an outward-moving front, symmetry), and the wall case
+//! against the laboratory runout law.
+
+use std::path::{Path, PathBuf};
+use talus::case::Case;
+use talus::output::read::read_series;
+use talus::run::{RunOptions, Summary, run};
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("talus-column-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn collapse(case: &str, name: &str, overrides: &[&str]) -> (Summary, PathBuf) {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let case = Case::load(Path::new(case), &o).unwrap();
+    let dir = tmp(name);
+    let s = run(&case, &RunOptions { out_dir: dir.clone(), resume: false, verbose: false, until: None }, &mut ()).unwrap();
+    (s, dir)
+}
+
+#[test]
+fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
+    for formulation in ["irreducible", "mixed"] {
+        let (s, dir) = collapse("cases/column_collapse_quick.toml", formulation, &[&format!("solver.formulation={formulation}")]);
+        assert!(s.finished, "{formulation}: {:?}", s.error);
+        // Every point is kept (a point leaving the grid stops a run) and the mass is the exact
+        // mass of the column, ρ l h = 2200 × 0.2 × 0.15 kg/m, to round-off.
+        assert_eq!(s.particles, 7200);
+        assert!((s.mass - 66.0).abs() < 1e-12 * 66.0, "mass {}", s.mass);
+        let col = s.column.as_ref().unwrap();
+        // The front moves outward until rest: never back by more than one bin (half a cell) —
+        // the front is read on bins, and a toe at the threshold thickness can flicker by one.
+        let series = read_series(&dir.join("time_series.csv")).unwrap();
+        let front = series.column("front_right").unwrap();
+        for w in front.windows(2) {
+            assert!(w[1] >= w[0] - 0.005 - 1e-12, "{formulation}: front moved back {} → {}", w[0], w[1]);
+        }
+        assert!(*front.last().unwrap() > 0.2, "{formulation}: the column did not collapse");
+        // The mesh is mirror-symmetric (alternate diagonals, an even number of cells), so the
+        // deposit is symmetric up to round-off amplified by the flow: below 1% of the mass.
+        let asym = col.asymmetry.unwrap();
+        assert!(asym < 0.01, "{formulation}: asymmetry {asym}");
+        assert!((col.runout_right.unwrap() - col.runout_left.unwrap()).abs() <= 0.051, "{formulation}: {col:?}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
+
+#[test]
+fn quick_wall_column_runout_is_near_the_laboratory_law() {
+    // Lajeunesse et al. (2005): (L_f − l₀)/l₀ ≈ 1.2 a = 1.8 at a = 1.5. A continuum with a
+    // constant friction angle is known to over-predict the runout of a collapsing column (no
+    // rate dependence, no grain-scale dissipation; 20-50% in the MPM literature at a ≈ 1.5),
+    // and the quick grid adds its own error; the band is therefore [0.8, 1.6] × 1.8 = [1.44, 2.88].
+    let (s, dir) = collapse(
+        "cases/column_collapse_wall.toml",
+        "wall",
+        &["grid.cell_size=0.01", "grid.max=[0.6,0.2]", "solver.dt=1e-4", "output.every=0.004125"],
+    );
+    assert!(s.finished, "{:?}", s.error);
+    let runout = s.column.as_ref().unwrap().runout_right.unwrap();
+    eprintln!("wall case a = 1.5: runout {runout:.3}, H_f/l0 {:.3}", s.column.as_ref().unwrap().height_ratio);
+    assert!((1.44..=2.88).contains(&runout), "runout {runout}");
+    std::fs::remove_dir_all(&dir).ok();
+}
