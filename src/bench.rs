@@ -35,7 +35,7 @@ pub struct BenchRow {
     pub points_per_s: f64,
 }
 
-pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize) -> BenchRow {
+pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize, dt: f64) -> BenchRow {
     let h = 1.0 / n as f64;
     let mesh =
         StructuredGrid { origin: [0.0, 0.0], cell: [h, h], nx: n, ny: n, kind: ElementKind::Tri3, diagonal: Diagonal::Right }.build();
@@ -53,7 +53,6 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
     let seeds = seed_points(&BodyShape::Rectangle { min: [0.0, 0.0], max: [1.0, 1.0] }, h, 3, ElementKind::Tri3, Diagonal::Right).unwrap();
     p.add_body(&seeds, model.materials[0].density, [0.0, 0.0], 0, 0);
     let mut st = Stepper::new(StepSettings { scheme: TimeScheme::Newmark, linear_solver: solver, ..Default::default() });
-    let dt = 2e-3;
     let first = st.step(&model, &mut p, dt).expect("benchmark step");
     let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut unknowns = first.unknowns;
@@ -71,7 +70,11 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
     BenchRow {
         n,
         law,
-        solver: if solver == LinearSolverKind::Direct { "direct" } else { "iterative" },
+        solver: match solver {
+            LinearSolverKind::Direct => "direct",
+            LinearSolverKind::Iterative => "iterative",
+            LinearSolverKind::Auto => "auto",
+        },
         unknowns,
         points: p.len(),
         iterations: median(its),
@@ -84,34 +87,85 @@ pub fn measure(n: usize, law: &'static str, solver: LinearSolverKind, steps: usi
     }
 }
 
-pub fn run(sizes: &[usize], steps: usize, iterative: bool) -> anyhow::Result<()> {
-    println!("talus bench — {} threads, Newmark Δt = 2e-3 s, T3 grids with 3 points per triangle", rayon::current_num_threads());
+/// Nanoseconds per call of a law's stress update (with and without tangent) at fixed trial
+/// states, median of repeated timed loops.
+pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
+    use crate::material::{ConstitutiveLaw, History};
+    use crate::tensor::{Mat3, plane, push};
+    use std::hint::black_box;
+    use std::time::Instant;
+    let nh = Law::NeoHookean(NeoHookean::from_youngs(200e3, 0.29));
+    let dp = Law::DruckerPrager(DruckerPrager::new(200e3, 0.29, 0.633f64.atan(), 0.0, 0.0));
+    let b = |f: [[f64; 2]; 2]| push(&plane(f), &Mat3::identity());
+    let cases: Vec<(&str, &str, &Law, Mat3, Option<f64>)> = vec![
+        ("neo_hookean", "elastic", &nh, b([[0.99, 0.05], [0.0, 0.97]]), None),
+        ("drucker_prager", "elastic", &dp, b([[0.99, 0.001], [0.0, 0.98]]), None),
+        ("drucker_prager", "plastic", &dp, b([[0.99, 0.15], [0.02, 0.97]]), None),
+        ("drucker_prager", "apex", &dp, b([[1.02, 0.05], [0.0, 1.01]]), None),
+        ("drucker_prager", "mixed plastic", &dp, b([[0.99, 0.15], [0.02, 0.97]]), Some(-2e3)),
+    ];
+    let hist = History::virgin();
+    let n = 200_000;
+    let time = |f: &dyn Fn() -> f64| {
+        let mut samples = Vec::new();
+        for _ in 0..5 {
+            let t = Instant::now();
+            let mut acc = 0.0;
+            for _ in 0..n {
+                acc += f();
+            }
+            black_box(acc);
+            samples.push(t.elapsed().as_secs_f64() * 1e9 / n as f64);
+        }
+        median(samples)
+    };
+    cases
+        .into_iter()
+        .map(|(law, state, l, be, p)| {
+            let plain = time(&|| l.update(black_box(&be), &hist, p).tau[(0, 1)]);
+            let with = time(&|| l.update_with_tangent(black_box(&be), &hist, p, 2).1.dtau.d[0][1][(0, 1)]);
+            (law, state, plain, with)
+        })
+        .collect()
+}
+
+pub fn run(sizes: &[usize], steps: usize, iterative: bool, dts: &[f64]) -> anyhow::Result<()> {
+    println!("stress update, ns per call (one thread, median of 5 × 2e5 calls):");
+    println!("{:>16} {:>14} {:>10} {:>14}", "law", "state", "update", "with tangent");
+    for (law, state, a, b) in law_timings() {
+        println!("{law:>16} {state:>14} {a:>10.1} {b:>14.1}");
+    }
+    println!();
+    println!("talus bench — {} threads, Newmark, T3 grids with 3 points per triangle, E = 5 MPa, 1 m square", rayon::current_num_threads());
     println!(
-        "{:>5} {:>12} {:>9} {:>9} {:>8} {:>8} {:>9} {:>10} {:>10} {:>9} {:>11}",
-        "cells", "law", "solver", "unknowns", "points", "it/step", "p2g ms", "asm ms/it", "solve ms/it", "g2p ms", "points/s"
+        "{:>7} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8} {:>9} {:>11} {:>11} {:>9} {:>11}",
+        "dt s", "cells", "law", "solver", "unknowns", "points", "it/step", "p2g ms", "asm ms/pass", "solve ms/it", "g2p ms", "points/s"
     );
-    let mut solvers = vec![LinearSolverKind::Direct];
+    let mut solvers = vec![LinearSolverKind::Direct, LinearSolverKind::Auto];
     if iterative {
         solvers.push(LinearSolverKind::Iterative);
     }
-    for &n in sizes {
-        for law in ["neo_hookean", "drucker_prager"] {
-            for &s in &solvers {
-                let r = measure(n, law, s, steps);
-                println!(
-                    "{:>5} {:>12} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>10.2} {:>10.2} {:>9.2} {:>11.3e}",
-                    format!("{n}²"),
-                    r.law,
-                    r.solver,
-                    r.unknowns,
-                    r.points,
-                    r.iterations,
-                    r.p2g_s * 1e3,
-                    r.assemble_s * 1e3,
-                    r.solve_s * 1e3,
-                    r.g2p_s * 1e3,
-                    r.points_per_s
-                );
+    for &dt in dts {
+        for &n in sizes {
+            for law in ["neo_hookean", "drucker_prager"] {
+                for &s in &solvers {
+                    let r = measure(n, law, s, steps, dt);
+                    println!(
+                        "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>11.3e}",
+                        dt,
+                        format!("{n}²"),
+                        r.law,
+                        r.solver,
+                        r.unknowns,
+                        r.points,
+                        r.iterations,
+                        r.p2g_s * 1e3,
+                        r.assemble_s * 1e3,
+                        r.solve_s * 1e3,
+                        r.g2p_s * 1e3,
+                        r.points_per_s
+                    );
+                }
             }
         }
     }

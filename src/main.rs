@@ -97,9 +97,12 @@ enum Command {
         /// Steps timed per size (the median is reported).
         #[arg(long, default_value_t = 5)]
         steps: usize,
-        /// Also time the Krylov solver.
+        /// Also time the Krylov solver on its own.
         #[arg(long)]
         iterative: bool,
+        /// Time steps to time (s).
+        #[arg(long, value_delimiter = ',', default_values_t = [1e-5, 2e-3])]
+        dt: Vec<f64>,
     },
 }
 
@@ -254,8 +257,8 @@ fn real_main() -> anyhow::Result<()> {
                 eprintln!("wrote {}", f.display());
             }
         }
-        Command::Bench { sizes, steps, iterative } => {
-            talus::bench::run(&sizes, steps, iterative)?;
+        Command::Bench { sizes, steps, iterative, dt } => {
+            talus::bench::run(&sizes, steps, iterative, &dt)?;
         }
     }
     Ok(())

@@ -61,22 +61,25 @@ pub fn sym(a: &Mat3) -> Mat3 {
     (a + a.transpose()) * 0.5
 }
 
-/// Spatial tangent of a stress update: `d[k][l]` = dτ along e_k ⊗ e_l, for k, l < dim.
+/// Spatial dimensions of the kinematics (plane strain: the in-plane directions).
+pub const DIM: usize = 2;
+
+/// Spatial tangent of a stress update: `d[k][l]` = dτ along e_k ⊗ e_l, for k, l < DIM.
 #[derive(Clone, Copy, Debug)]
 pub struct Tangent {
-    pub d: [[Mat3; 3]; 3],
+    pub d: [[Mat3; DIM]; DIM],
 }
 
 impl Tangent {
     pub fn zeros() -> Self {
-        Self { d: [[Mat3::zeros(); 3]; 3] }
+        Self { d: [[Mat3::zeros(); DIM]; DIM] }
     }
 
     /// Fill the tangent from a directional-derivative function.
     pub fn from_directions(dim: usize, mut along: impl FnMut(&Mat3) -> Mat3) -> Self {
         let mut t = Self::zeros();
-        for k in 0..dim {
-            for l in 0..dim {
+        for k in 0..dim.min(DIM) {
+            for l in 0..dim.min(DIM) {
                 t.d[k][l] = along(&basis(k, l));
             }
         }
@@ -86,8 +89,8 @@ impl Tangent {
     /// Contract with a general direction l (only the in-plane entries of l are used).
     pub fn apply(&self, dim: usize, l: &Mat3) -> Mat3 {
         let mut out = Mat3::zeros();
-        for k in 0..dim {
-            for m in 0..dim {
+        for k in 0..dim.min(DIM) {
+            for m in 0..dim.min(DIM) {
                 out += self.d[k][m] * l[(k, m)];
             }
         }
@@ -98,14 +101,14 @@ impl Tangent {
 /// Derivative of a scalar along the basis directions, `d[k][l]`.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ScalarTangent {
-    pub d: [[f64; 3]; 3],
+    pub d: [[f64; DIM]; DIM],
 }
 
 impl ScalarTangent {
     pub fn from_directions(dim: usize, mut along: impl FnMut(&Mat3) -> f64) -> Self {
         let mut t = Self::default();
-        for k in 0..dim {
-            for l in 0..dim {
+        for k in 0..dim.min(DIM) {
+            for l in 0..dim.min(DIM) {
                 t.d[k][l] = along(&basis(k, l));
             }
         }

@@ -84,16 +84,19 @@ impl NeoHookean {
     #[inline]
     pub fn trial_derivative_basis(&self, t: &ElasticTrial, k: usize, l: usize) -> ElasticTrialDerivative {
         let b = &t.bbar;
-        let mut db = Mat3::zeros();
+        let dkl = if k == l { 1.0 } else { 0.0 };
+        let mut db = if dkl != 0.0 { b * (-2.0 / 3.0) } else { Mat3::zeros() };
         for j in 0..3 {
             db[(k, j)] += b[(l, j)];
             db[(j, k)] += b[(j, l)];
         }
-        let dkl = if k == l { 1.0 } else { 0.0 };
-        if dkl != 0.0 {
-            db -= b * (2.0 / 3.0);
+        // tr δb̄ = 2 b̄_lk − ⅔ δ_kl tr b̄
+        let tr = 2.0 * b[(l, k)] - 2.0 / 3.0 * dkl * b.trace();
+        let mut ds = db;
+        for i in 0..3 {
+            ds[(i, i)] -= tr / 3.0;
         }
-        ElasticTrialDerivative { dtheta: dkl, ds: dev(&db) * self.shear, dmu_bar: self.shear * db.trace() / 3.0 }
+        ElasticTrialDerivative { dtheta: dkl, ds: ds * self.shear, dmu_bar: self.shear * tr / 3.0 }
     }
 
     /// ψ(b) of eq. 10.
