@@ -4,6 +4,9 @@
 //! [`grid`] (background mesh) + [`particles`] (material points) + [`material`] (constitutive laws)
 //! → [`step`] (one implicit step, as phases) with [`formulation`] (the point contributions of the
 //! irreducible and mixed forms) and [`linalg`] (equations and solvers).
+// Index loops mirror the index notation of the mathematics; `!(x > 0.0)` deliberately catches NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord, clippy::too_many_arguments, clippy::type_complexity)]
+
 pub mod bench;
 pub mod case;
 pub mod formulation;

@@ -74,28 +74,6 @@ impl Tangent {
     pub fn zeros() -> Self {
         Self { d: [[Mat3::zeros(); DIM]; DIM] }
     }
-
-    /// Fill the tangent from a directional-derivative function.
-    pub fn from_directions(dim: usize, mut along: impl FnMut(&Mat3) -> Mat3) -> Self {
-        let mut t = Self::zeros();
-        for k in 0..dim.min(DIM) {
-            for l in 0..dim.min(DIM) {
-                t.d[k][l] = along(&basis(k, l));
-            }
-        }
-        t
-    }
-
-    /// Contract with a general direction l (only the in-plane entries of l are used).
-    pub fn apply(&self, dim: usize, l: &Mat3) -> Mat3 {
-        let mut out = Mat3::zeros();
-        for k in 0..dim.min(DIM) {
-            for m in 0..dim.min(DIM) {
-                out += self.d[k][m] * l[(k, m)];
-            }
-        }
-        out
-    }
 }
 
 /// Derivative of a scalar along the basis directions, `d[k][l]`.

@@ -325,7 +325,6 @@ pub fn build(case: &Case) -> Result<Built, CaseError> {
                 base: col.base,
                 height: sc.height,
                 length: sc.length,
-                density: model.materials[0].density,
                 bin: 0.5 * g.cell_size,
                 rest_fraction: col.rest_fraction,
                 corner_points: Vec::new(),

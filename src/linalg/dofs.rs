@@ -20,11 +20,6 @@ pub struct DofMap {
 impl DofMap {
     /// `active[n]`: node n carries mass; `fixed[n][c]`: displacement component c is prescribed.
     pub fn new(ndn: usize, active: &[bool], fixed: &[[bool; 2]]) -> Self {
-        Self::with_pressure(ndn, active, fixed, active)
-    }
-
-    /// As [`DofMap::new`], with pressure unknowns (component 2) only where `pressure[n]`.
-    pub fn with_pressure(ndn: usize, active: &[bool], fixed: &[[bool; 2]], pressure: &[bool]) -> Self {
         let mut dof = vec![NONE; active.len() * ndn];
         let mut next = 0u32;
         for (n, &on) in active.iter().enumerate() {
@@ -32,7 +27,7 @@ impl DofMap {
                 continue;
             }
             for c in 0..ndn {
-                if (c < 2 && fixed[n][c]) || (c == 2 && !pressure[n]) {
+                if c < 2 && fixed[n][c] {
                     continue;
                 }
                 dof[n * ndn + c] = next;

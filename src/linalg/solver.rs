@@ -152,6 +152,7 @@ pub struct Direct {
     scratch: Vec<f64>,
 }
 
+#[allow(clippy::large_enum_variant)] // one per solver, not per entry
 enum Factor {
     Llt(Llt<usize, f64>),
     Lu(Lu<usize, f64>),

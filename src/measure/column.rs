@@ -45,8 +45,6 @@ pub struct ColumnGeometry {
     pub height: f64,
     /// l₀: the reference length (half-width of a free column, length of a wall column).
     pub length: f64,
-    /// Reference density ρ₀ of the material.
-    pub density: f64,
     /// Bin width (half the grid cell).
     pub bin: f64,
     /// Stop when kinetic energy < rest_fraction × released potential energy (0: never).
@@ -232,7 +230,6 @@ mod tests {
             base: 0.0,
             height: 0.15,
             length: 0.1,
-            density: 1000.0,
             bin: 0.002,
             rest_fraction: 1e-3,
             corner_points: vec![],

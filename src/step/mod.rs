@@ -121,8 +121,6 @@ pub struct Stepper {
     pi_active: Vec<bool>,
     /// ‖f_int‖ of the last converged step (the force scale of the next one).
     previous_internal: f64,
-    /// Nodes with a pressure unknown (mixed formulation).
-    pressure_active: Vec<bool>,
 }
 
 impl Stepper {
@@ -142,7 +140,6 @@ impl Stepper {
             slot: Vec::new(),
             pi_active: Vec::new(),
             previous_internal: 0.0,
-            pressure_active: Vec::new(),
         }
     }
 
@@ -183,9 +180,7 @@ impl Stepper {
 
         let t = Instant::now();
         let ndn = if mixed { 3 } else { 2 };
-        self.pressure_active.clear();
-        self.pressure_active.extend_from_slice(&self.nodal.active);
-        let dofs = DofMap::with_pressure(ndn, &self.nodal.active, &model.fixed, &self.pressure_active);
+        let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
         let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
             let elements = self.located.active.iter().map(|&e| mesh.element(e as usize));
@@ -220,7 +215,7 @@ impl Stepper {
         let warm = self.pi.len() == nn && self.pi_active.len() == nn;
         self.pi.resize(nn, 0.0);
         for i in 0..nn {
-            if !self.pressure_active[i] {
+            if !self.nodal.active[i] {
                 self.pi[i] = 0.0;
             } else if !(warm && self.pi_active[i]) {
                 self.pi[i] = self.nodal.pi[i];
@@ -257,7 +252,7 @@ impl Stepper {
             }
         };
         self.pi_active.clear();
-        self.pi_active.extend_from_slice(&self.pressure_active);
+        self.pi_active.extend_from_slice(&self.nodal.active);
         self.previous_internal = report.internal_force;
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;

@@ -22,8 +22,6 @@ pub struct NodalFields {
     pub f_ext: Vec<[f64; 2]>,
     /// Kirchhoff mean stress (initial guess of the mixed formulation's nodal pressure).
     pub pi: Vec<f64>,
-    /// Support volume Σ_p N_I V₀_p of each node.
-    pub volume: Vec<f64>,
     pub active: Vec<bool>,
 }
 
@@ -48,8 +46,6 @@ pub fn p2g(
     out.mass.resize(nn, 0.0);
     out.pi.clear();
     out.pi.resize(nn, 0.0);
-    out.volume.clear();
-    out.volume.resize(nn, 0.0);
     reset(&mut out.v);
     reset(&mut out.a);
     out.f_ext.clear();
@@ -64,7 +60,6 @@ pub fn p2g(
             let i = nodes[a] as usize;
             let w = s.n[a] * m;
             out.mass[i] += w;
-            out.volume[i] += s.n[a] * particles.volume0[p];
             out.pi[i] += w * particles.mean_stress[p];
             for c in 0..2 {
                 out.v[i][c] += w * particles.v[p][c];
