@@ -61,7 +61,7 @@ if want dt; then
   for dt in 1e-5 1e-4 5e-4 1e-3 2e-3; do
     for f in irreducible mixed; do
       run "dt_${dt}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --set solver.dt=$dt \
-        --set output.every=0.008 --set solver.end_time=0.6
+        --set output.every=0.008
     done
   done
 fi

@@ -91,6 +91,9 @@ fn an_interrupted_run_resumes_to_the_same_numbers() {
         std::fs::read_to_string(a.join("time_series.csv")).unwrap().lines().count(),
         std::fs::read_to_string(b.join("time_series.csv")).unwrap().lines().count()
     );
+    // Continuing a finished run to a later end time is allowed (only solver.end_time may change).
+    let longer = run(&case(&["solver.end_time=0.05"]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap();
+    assert!(longer.finished && longer.steps == 25, "{}", longer.steps);
     // Resuming with a different case is refused.
     let e = run(&case(&["solver.dt=1e-3"]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap_err().to_string();
     assert!(e.contains("differs"), "{e}");

@@ -61,8 +61,14 @@ impl Case {
         self.path.display().to_string()
     }
 
-    /// A short stable hash of the resolved case (FNV-1a), to check a resume.
+    /// A short stable hash (FNV-1a) of the resolved case without `solver.end_time`, to check a
+    /// resume: a run may be continued to a later end time, nothing else may change.
     pub fn fingerprint(&self) -> u64 {
-        self.resolved.bytes().fold(0xcbf29ce484222325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+        let mut t: toml::Table = self.resolved.parse().unwrap_or_default();
+        if let Some(toml::Value::Table(s)) = t.get_mut("solver") {
+            s.remove("end_time");
+        }
+        let text = toml::to_string(&t).unwrap_or_default();
+        text.bytes().fold(0xcbf29ce484222325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
     }
 }

@@ -152,7 +152,19 @@ impl ConstitutiveLaw for DruckerPrager {
         self.elastic.shear
     }
     fn stored_energy(&self, be: &Mat3, pressure: Option<f64>) -> f64 {
-        self.elastic.energy_with(be, pressure)
+        // The volumetric energy of the capped response: ½ K θ² up to the cut-off, then growing
+        // as π_cut (θ − θ_cut) — nothing at all for a cohesionless material — so an opened point
+        // (Jᵉ > 1 remembered) stores no energy, as it carries no stress.
+        let cut = self.yield_criterion.apex_pressure(self.hardening.kappa0);
+        let (theta, _) = crate::tensor::volumetric_split(be);
+        let k = self.elastic.bulk;
+        let excess = theta - cut / k;
+        if pressure.is_none() && excess > 0.0 && cut.is_finite() {
+            let dev = self.elastic.energy(be) - 0.5 * k * theta * theta;
+            dev + 0.5 * cut * cut / k + cut * excess
+        } else {
+            self.elastic.energy_with(be, pressure)
+        }
     }
     fn symmetric_tangent(&self) -> bool {
         false

@@ -224,3 +224,19 @@ fn simple_shear_reaches_the_limit_stress() {
         assert!((be.determinant().sqrt() - lambda).abs() < 1e-12);
     }
 }
+
+#[test]
+fn stored_energy_follows_the_tension_cut_off() {
+    // An isotropically opened point (bᵉ = J^(2/3) I, J > 1) of cohesionless sand carries no
+    // stress and stores no energy; with cohesion the volumetric energy continues linearly with
+    // slope π_cut beyond θ_cut = π_cut/K, continuous at θ_cut.
+    let sand = seed_sand();
+    let opened = eye() * 1.08f64.powf(2.0 / 3.0);
+    assert!(sand.stored_energy(&opened, None).abs() < 1e-9);
+    let dp = with(400.0, 0.0, 0.0);
+    let cut = dp.yield_criterion.apex_pressure(400.0);
+    let at = |theta: f64| dp.stored_energy(&(eye() * (2.0 / 3.0 * theta).exp()), None);
+    let tc = cut / dp.elastic.bulk;
+    assert!((at(tc * (1.0 - 1e-9)) - at(tc * (1.0 + 1e-9))).abs() < 1e-6 * at(tc));
+    assert!(((at(2.0 * tc) - at(tc)) / tc - cut).abs() < 1e-6 * cut, "slope beyond the cut must be π_cut");
+}
