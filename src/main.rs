@@ -21,7 +21,7 @@ background mesh, solves the linearised momentum balance with Newton-Raphson and 
 scheme, and maps back. Two formulations: irreducible (displacement) and mixed displacement-pressure \
 with polynomial pressure projection. Laws: Neo-Hookean, Drucker-Prager at finite strain.\n\n\
 Cases are TOML files; every key is documented in docs/case-reference.md.\n\n\
-Examples:\n  talus run cases/column_collapse_quick.toml\n  talus run cases/column_collapse.toml --set solver.formulation=mixed --out out/mixed\n  talus check cases/elastic_bar.toml --set grid.cell_size=0.05\n  talus bench"
+Examples:\n  talus run cases/column_collapse_quick.toml\n  talus run cases/column_collapse.toml --set solver.formulation=mixed --out out/mixed\n  talus check cases/cantilever.toml --set grid.cell_size=0.05\n  talus plot out/column_collapse_quick\n  talus compare out/column_collapse out/mixed --out out/compare\n  talus bench"
 )]
 struct Cli {
     #[command(subcommand)]

@@ -1,0 +1,19 @@
+//! Every shipped case file reads, validates and builds (the examples the docs point to).
+
+use talus::case::{Case, build};
+
+#[test]
+fn every_shipped_case_builds() {
+    let mut n = 0;
+    for entry in std::fs::read_dir("cases").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let case = Case::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+        let b = build(&case).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!b.particles.is_empty(), "{}", path.display());
+        n += 1;
+    }
+    assert!(n >= 6, "only {n} cases found");
+}
