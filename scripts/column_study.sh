@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The granular column collapse study (issue #5, docs/column-study.md): every run, figure and table.
 #   scripts/column_study.sh            # all parts (about 2 hours on 2 cores)
-#   scripts/column_study.sh seed mesh  # some parts: seed mesh ratios dt figures
+#   scripts/column_study.sh seed mesh  # some parts: seed08 (seed runs to T = 0.8 only) seed mesh ratios dt figures
 # Runs that already finished (summary.json says so) are not repeated. Output: out/study/,
 # figures and tables: docs/study/.
 set -euo pipefail
@@ -17,20 +17,25 @@ parts=("$@")
 [ ${#parts[@]} -eq 0 ] && parts=(seed mesh ratios dt figures)
 want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
 
-# run NAME CASE [--set ...]: run unless already finished
+# run NAME CASE [--set ...]: run unless already finished; continue an interrupted run from its checkpoint
 run() {
   local name=$1 case=$2; shift 2
   if [ -f "$OUT/$name/summary.json" ] && grep -q '"finished": true' "$OUT/$name/summary.json"; then
     echo "== $name: done"; return
   fi
-  echo "== $name"
-  $T run "$case" --out "$OUT/$name" --quiet "$@" | tail -n 8
+  local resume=()
+  [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume)
+  echo "== $name ${resume[*]}"
+  $T run "$case" --out "$OUT/$name" --quiet "${resume[@]}" "$@" | tail -n 8
 }
 
-if want seed; then
-  # Seed resolution (Tables 1-2), both formulations, to rest.
+if want seed08; then
+  # Seed resolution to T = 0.8 only (t = 0.066 s): the corner comparison of the seed's Fig. 2.
   for f in irreducible mixed; do
-    run "seed_$f" cases/column_collapse.toml --set solver.formulation=$f
+    if [ -f "$OUT/seed_$f/summary.json" ] && python3 -c "import json,sys; sys.exit(json.load(open('$OUT/seed_$f/summary.json'))['simulated_time'] < 0.07)"; then
+      echo "== seed_$f: past T = 0.8"; continue
+    fi
+    run "seed_$f" cases/column_collapse.toml --set solver.formulation=$f --until 0.07
   done
 fi
 
@@ -66,10 +71,17 @@ if want dt; then
   done
 fi
 
+if want seed; then
+  # Seed resolution (Tables 1-2), both formulations, to rest (last: the longest runs).
+  for f in irreducible mixed; do
+    run "seed_$f" cases/column_collapse.toml --set solver.formulation=$f
+  done
+fi
+
 if want figures; then
   $T plot "$OUT/seed_irreducible" > /dev/null
   $T plot "$OUT/seed_mixed" > /dev/null
-  $T compare "$OUT/seed_irreducible" "$OUT/seed_mixed" --out "$DOC/seed" --at 0,0.2,0.4,0.6,0.8
+  $T compare "$OUT/seed_irreducible" "$OUT/seed_mixed" --out "$DOC/seed" --at 0,0.2,0.4,0.6,0.8,1.6,3.2
   $T compare "$OUT"/mesh_0.016_irreducible "$OUT"/mesh_0.008_irreducible "$OUT"/seed_irreducible \
              "$OUT"/mesh_0.016_mixed "$OUT"/mesh_0.008_mixed "$OUT"/seed_mixed --out "$DOC/mesh" --table-only
   $T compare "$OUT"/ratio_*_mixed "$OUT"/ratio_*_irreducible --out "$DOC/ratios" --table-only --laws

@@ -79,7 +79,7 @@ enum Command {
         /// Where the figures and table.md go.
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
-        /// Times of the configuration panels (T, or seconds without [scales]).
+        /// Times of the configuration panels (T, or seconds without [scales]); the last snapshot is always added.
         #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
         at: Vec<f64>,
         /// Only curves and the table.
@@ -186,11 +186,15 @@ fn print_summary(s: &Summary, out: &Path) {
         s.mass
     );
     println!(
-        "  wall       {:.2} s on {} threads (locate {:.2}, p2g {:.2}, equations {:.2}, assemble {:.2}, solve {:.2}, g2p {:.2})",
-        s.wall_seconds, s.threads, p.locate, p.p2g, p.equations, p.assemble, p.solve, p.g2p
+        "  wall       {:.2} s on {} thread{} (locate {:.2}, p2g {:.2}, equations {:.2}, assemble {:.2}, solve {:.2}, g2p {:.2})",
+        s.wall_seconds,
+        s.threads,
+        if s.threads == 1 { "" } else { "s" },
+        p.locate, p.p2g, p.equations, p.assemble, p.solve, p.g2p
     );
     println!(
-        "  energy     kinetic {:.4e}, elastic {:.4e}, potential change {:.4e} J/m",
+        // In the mixed formulation the stored energy is the mixed (pressure) form, which can be negative.
+        "  energy     kinetic {:.4e}, stored {:.4e}, potential change {:.4e} J/m",
         s.energy.kinetic, s.energy.strain, s.energy.potential
     );
     println!("  output     {}/ (particles.pvd, grid.pvd, time_series.csv, summary.json)", out.display());

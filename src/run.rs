@@ -239,6 +239,8 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
     let mut out = OutputWriter::create(&opts.out_dir).with_context(|| format!("creating {}", opts.out_dir.display()))?;
     let e0 = energies(&sim.model, &sim.particles, sim.stepper.settings.formulation == Formulation::Mixed);
     let ck_path = out.path("checkpoint.bin");
+    // Wall seconds of the earlier sessions of a resumed run: the reported wall time is cumulative.
+    let mut wall_before = 0.0;
 
     if opts.resume {
         let (clock, particles) = checkpoint::read(&ck_path).map_err(anyhow::Error::msg)?;
@@ -258,6 +260,8 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
         sim.dt = clock.dt;
         sim.stats.newton_iterations = clock.newton_iterations;
         sim.stats.step_cuts = clock.step_cuts;
+        sim.stats.times = clock.phase_seconds;
+        wall_before = clock.wall_seconds;
         out.index = serde_json::from_str::<OutputIndex>(&clock.output_state).context("reading the checkpoint's output index")?;
         out.truncate_after(sim.time);
         progress.message(&format!("resuming at t = {:.6e} s (step {})", sim.time, sim.steps));
@@ -286,7 +290,7 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
         k += 1;
         let target = (k as f64 * every).min(end);
         let result = sim.advance_to(target, progress);
-        let wall = wall0.elapsed().as_secs_f64();
+        let wall = wall_before + wall0.elapsed().as_secs_f64();
         if let Err(e) = result {
             let msg = e.to_string();
             progress.message(&format!("stopping: {msg}"));
@@ -305,6 +309,8 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
                 dt: sim.dt,
                 newton_iterations: sim.stats.newton_iterations,
                 step_cuts: sim.stats.step_cuts,
+                wall_seconds: wall,
+                phase_seconds: sim.stats.times,
                 output_state: serde_json::to_string(&out.index)?,
             };
             checkpoint::write(&ck_path, &clock, &sim.particles).context("writing checkpoint.bin")?;
@@ -328,7 +334,7 @@ pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn Progress) -> anyho
     }
     let finished = rest.is_some() || sim.time >= end * (1.0 - 1e-12);
     let note = (!finished).then(|| format!("stopped at t = {:.6e} s as asked (--until); continue with --resume", sim.time));
-    let s = summary(case, &sim, &e0, wall0.elapsed().as_secs_f64(), finished, note, rest);
+    let s = summary(case, &sim, &e0, wall_before + wall0.elapsed().as_secs_f64(), finished, note, rest);
     out.write_json("summary.json", &s)?;
     Ok(s)
 }

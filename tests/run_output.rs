@@ -79,11 +79,15 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
 #[test]
 fn an_interrupted_run_resumes_to_the_same_numbers() {
     let (a, b) = (tmp("whole"), tmp("halves"));
-    run(&case(&[]), &opts(&a), &mut ()).unwrap();
+    let whole = run(&case(&[]), &opts(&a), &mut ()).unwrap();
     let first = run(&case(&[]), &RunOptions { until: Some(0.02), ..opts(&b) }, &mut ()).unwrap();
     assert!(!first.finished && (first.simulated_time - 0.02).abs() < 1e-12);
     let second = run(&case(&[]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap();
     assert!(second.finished && second.steps == 20);
+    // Totals are cumulative over the sessions: wall time and phase times include the first half's.
+    assert!(second.wall_seconds >= first.wall_seconds, "{} < {}", second.wall_seconds, first.wall_seconds);
+    assert!(second.phase_seconds.assemble >= first.phase_seconds.assemble);
+    assert_eq!(second.newton_iterations, whole.newton_iterations);
     let (_, pa) = checkpoint::read(&a.join("checkpoint.bin")).unwrap();
     let (_, pb) = checkpoint::read(&b.join("checkpoint.bin")).unwrap();
     assert!(pa.x == pb.x && pa.v == pb.v && pa.stress == pb.stress, "resumed run differs");

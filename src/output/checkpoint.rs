@@ -1,17 +1,19 @@
 //! Checkpoints for resuming a run: the full particle state, the clock and the output index, in
 //! a small little-endian binary format, written atomically.
 //!
-//! Layout: magic `TALUSCK1`, case fingerprint (u64), time (f64), steps (u64), current Δt (f64),
-//! Newton iterations (u64), step cuts (u64), particle count (u64), then per-field arrays, then the
-//! output index as JSON (length-prefixed).
+//! Layout: magic `TALUSCK2`, case fingerprint (u64), time (f64), steps (u64), current Δt (f64),
+//! Newton iterations (u64), step cuts (u64), wall seconds so far (f64) and per phase (6 × f64:
+//! locate, p2g, equations, assemble, solve, g2p), particle count (u64), then per-field arrays,
+//! then the output index as JSON (length-prefixed).
 
 use super::atomic::write_atomic;
 use crate::material::History;
 use crate::particles::Particles;
+use crate::step::PhaseTimes;
 use crate::tensor::Mat3;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK1";
+const MAGIC: &[u8; 8] = b"TALUSCK2";
 
 /// What a checkpoint restores besides the particles.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,6 +24,9 @@ pub struct Clock {
     pub dt: f64,
     pub newton_iterations: u64,
     pub step_cuts: u64,
+    /// Wall-clock seconds spent so far, in all and per phase (a resumed run's totals add up).
+    pub wall_seconds: f64,
+    pub phase_seconds: PhaseTimes,
     /// Serialized output index (snapshots and time-series rows).
     pub output_state: String,
 }
@@ -72,6 +77,11 @@ pub fn write(path: &Path, clock: &Clock, p: &Particles) -> std::io::Result<()> {
     w.f(clock.dt);
     w.u(clock.newton_iterations);
     w.u(clock.step_cuts);
+    w.f(clock.wall_seconds);
+    let t = &clock.phase_seconds;
+    for v in [t.locate, t.p2g, t.equations, t.assemble, t.solve, t.g2p] {
+        w.f(v);
+    }
     w.u(p.len() as u64);
     for i in 0..p.len() {
         for v in [p.x[i], p.u[i], p.v[i], p.a[i]] {
@@ -95,8 +105,13 @@ pub fn write(path: &Path, clock: &Clock, p: &Particles) -> std::io::Result<()> {
 pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut r = R(&bytes, 0);
-    if r.take(8)? != MAGIC {
-        return Err(format!("{}: not a talus checkpoint", path.display()));
+    let magic = r.take(8)?;
+    if magic != MAGIC {
+        return Err(if magic.starts_with(b"TALUSCK") {
+            format!("{}: a checkpoint of another talus version; rerun without --resume", path.display())
+        } else {
+            format!("{}: not a talus checkpoint", path.display())
+        });
     }
     let fingerprint = r.u()?;
     let time = r.f()?;
@@ -104,6 +119,8 @@ pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
     let dt = r.f()?;
     let newton_iterations = r.u()?;
     let step_cuts = r.u()?;
+    let wall_seconds = r.f()?;
+    let phase_seconds = PhaseTimes { locate: r.f()?, p2g: r.f()?, equations: r.f()?, assemble: r.f()?, solve: r.f()?, g2p: r.f()? };
     let n = r.u()? as usize;
     let mut p = Particles::default();
     for _ in 0..n {
@@ -129,5 +146,5 @@ pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
     }
     let len = r.u()? as usize;
     let output_state = String::from_utf8(r.take(len)?.to_vec()).map_err(|_| "checkpoint output index is not UTF-8")?;
-    Ok((Clock { fingerprint, time, steps, dt, newton_iterations, step_cuts, output_state }, p))
+    Ok((Clock { fingerprint, time, steps, dt, newton_iterations, step_cuts, wall_seconds, phase_seconds, output_state }, p))
 }

@@ -2,6 +2,7 @@
 
 use super::figures::{Colouring, Curve, Panel, configurations, curves, field_range};
 use crate::output::read::{Series, Snapshot, read_pvd, read_series, read_snapshot};
+use crate::measure::pressure_noise::pressure_noise;
 use std::path::{Path, PathBuf};
 
 /// A run's output read back.
@@ -168,6 +169,34 @@ fn case_value(dir: &Path, path: &[&str]) -> Option<f64> {
     v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
+/// |g| of a run's case (loads.gravity; the schema's default when absent).
+fn gravity(dir: &Path) -> f64 {
+    let text = std::fs::read_to_string(dir.join("case.toml")).unwrap_or_default();
+    let v: Option<toml::Value> = toml::from_str(&text).ok();
+    let g = v.as_ref().and_then(|v| v.get("loads")?.get("gravity")?.as_array().cloned());
+    match g {
+        Some(g) => g.iter().filter_map(|c| c.as_float()).map(|c| c * c).sum::<f64>().sqrt(),
+        None => 9.81,
+    }
+}
+
+/// Pressure noise (kPa, [`pressure_noise`]) of the snapshot at clock `at`, over bins of two grid
+/// cells; `None` when the run stops before `at`.
+fn noise_at(run: &RunOutput, at: f64) -> Result<Option<f64>, String> {
+    let (clock, _) = run.snapshot_clock();
+    let (Some(&last), Some(h)) = (clock.last(), case_value(&run.dir, &["grid", "cell_size"])) else {
+        return Ok(None);
+    };
+    if last < at - 1e-6 {
+        return Ok(None);
+    }
+    let (_, s) = run.pick(&[Some(at)])?.pop().ok_or("no snapshot")?;
+    let (Some(p), Some(m)) = (s.fields.get("pressure"), s.fields.get("mass")) else {
+        return Ok(None);
+    };
+    Ok(Some(pressure_noise(&s.x, p, m, 2.0 * h) / 1e3))
+}
+
 /// Linear interpolation of a time-series column at clock value `at`.
 fn series_at(run: &RunOutput, column: &str, at: f64) -> Option<f64> {
     let x = run.series.column("T").or_else(|| run.series.column("time"))?;
@@ -201,7 +230,8 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     let mut written = Vec::new();
 
     if !opts.table_only {
-        let want: Vec<Option<f64>> = opts.at.iter().map(|&c| Some(c)).collect();
+        // The asked clocks and the last snapshot (the deposit), as `talus plot` draws.
+        let want: Vec<Option<f64>> = opts.at.iter().map(|&c| Some(c)).chain([None]).collect();
         let snaps: Vec<Vec<(f64, Snapshot)>> = runs.iter().map(|r| r.pick(&want)).collect::<Result<_, _>>()?;
         let all: Vec<&Snapshot> = snaps.iter().flatten().map(|s| &s.1).collect();
         let (xr, yr) = frame(&all);
@@ -236,11 +266,11 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     let t_ref = 0.8;
     if opts.laws {
         md.push_str(
-            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | steps | wall s |\n|---|---|---|---|---|---|---|---|---|\n",
+            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | rest t/τ_c | steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
         );
     } else {
         md.push_str(&format!(
-            "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | rest T | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | max height at T = {t_ref} (m) | pressure noise at T = {t_ref} (kPa) | rest T | rest t/τ_c | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         ));
     }
     let mut law_points: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
@@ -249,11 +279,14 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         let col = &s["column"];
         let num = |v: &serde_json::Value| v.as_f64();
         let a = case_value(&r.dir, &["scales", "height"]).zip(case_value(&r.dir, &["scales", "length"])).map(|(h, l)| h / l);
+        // Time to rest in units of τ_c = √(h₀/g) (the experiments stop at ≈ 3 τ_c).
+        let g = gravity(&r.dir);
+        let rest_tau = num(&col["rest_time"]).zip(case_value(&r.dir, &["scales", "height"])).map(|(t, h)| t / (h / g).sqrt());
         if opts.laws {
             let a0 = a.unwrap_or(f64::NAN);
             let (lo, hi) = height_law(a0);
             md.push_str(&format!(
-                "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} |\n",
+                "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} | {} |\n",
                 label(r),
                 a0,
                 fmt(num(&col["runout_right"]), 2),
@@ -262,6 +295,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 lo,
                 hi,
                 fmt(num(&col["rest_dimensionless_time"]), 2),
+                fmt(rest_tau, 2),
                 s["steps"],
                 fmt(num(&s["wall_seconds"]), 0)
             ));
@@ -282,7 +316,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             let angle = |k: usize| series_at(r, &format!("corner_angle_{k}"), t_ref);
             let angles = [angle(1), angle(2)].iter().flatten().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" / ");
             md.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 label(r),
                 fmt(case_value(&r.dir, &["grid", "cell_size"]), 4),
                 case_value(&r.dir, &["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
@@ -293,13 +327,21 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 if corners.is_empty() { "–".into() } else { corners },
                 if angles.is_empty() { "–".into() } else { angles },
                 fmt(series_at(r, "front_right", t_ref), 4),
+                fmt(series_at(r, "max_height", t_ref), 4),
+                fmt(noise_at(r, t_ref)?, 2),
                 fmt(num(&col["rest_dimensionless_time"]), 2),
+                fmt(rest_tau, 2),
                 s["steps"],
                 fmt(num(&s["mean_iterations_per_step"]), 2),
                 s["step_cuts"],
                 fmt(num(&s["wall_seconds"]), 0)
             ));
         }
+    }
+    for (_, ro, h) in &mut law_points {
+        // Directory globs sort "1.5" before "1": draw the curves in order of a.
+        ro.sort_by(|p, q| p.0.total_cmp(&q.0));
+        h.sort_by(|p, q| p.0.total_cmp(&q.0));
     }
     if opts.laws && !law_points.is_empty() {
         let a_grid: Vec<f64> = (1..=60).map(|k| 0.05 * k as f64).collect();
