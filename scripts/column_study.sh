@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The granular column collapse study (issue #5, docs/column-study.md): every run, figure and table.
 #   scripts/column_study.sh            # all parts (about 2 hours on 2 cores)
-#   scripts/column_study.sh seed mesh  # some parts: seed08 (seed runs to T = 0.8 only) seed mesh ratios dt figures
+#   scripts/column_study.sh seed mesh  # some parts: seed08 (seed runs to T = 0.8 only) mesh ratios dt
+#                                      # locking seed perf figures
+#   THREADS=1 scripts/column_study.sh ratios & THREADS=1 scripts/column_study.sh seed   # two at once
 # Runs that already finished (summary.json says so) are not repeated. Output: out/study/,
 # figures and tables: docs/study/.
 set -euo pipefail
@@ -11,10 +13,10 @@ OUT=out/study
 DOC=docs/study
 mkdir -p "$OUT" "$DOC"
 # A private copy of the binary: rebuilding during a long study does not change its runs.
-cp target/release/talus "$OUT/talus"
+cmp -s target/release/talus "$OUT/talus" || cp target/release/talus "$OUT/talus"
 T=$OUT/talus
 parts=("$@")
-[ ${#parts[@]} -eq 0 ] && parts=(seed mesh ratios dt figures)
+[ ${#parts[@]} -eq 0 ] && parts=(seed08 mesh ratios dt locking seed perf figures)
 want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
 
 # run NAME CASE [--set ...]: run unless already finished; continue an interrupted run from its checkpoint
@@ -26,7 +28,7 @@ run() {
   local resume=()
   [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume)
   echo "== $name ${resume[*]}"
-  $T run "$case" --out "$OUT/$name" --quiet "${resume[@]}" "$@" | tail -n 8
+  $T run "$case" --out "$OUT/$name" --quiet ${THREADS:+--threads $THREADS} "${resume[@]}" "$@" | tail -n 8
 }
 
 if want seed08; then
@@ -51,9 +53,10 @@ fi
 
 if want ratios; then
   # Wall case at aspect ratios a = h0/l0 (l0 = 0.1 m), 0.008 m cells, dt = 1e-4 s.
+  # Irreducible only (the formulations agree on this problem, §1-3 of the study).
   for a in 0.5 1 1.5 2 3; do
     h0=$(python3 -c "print(round($a * 0.1, 6))")
-    for f in irreducible mixed; do
+    for f in irreducible; do
       run "ratio_${a}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f \
         --set grid.cell_size=0.008 --set grid.max=[1.0,0.32] --set bodies.0.max=[0.1,$h0] \
         --set scales.height=$h0 --set solver.dt=1e-4 --set solver.end_time=1.2 --set output.every=0.008
@@ -63,10 +66,24 @@ fi
 
 if want dt; then
   # Time step study on the wall case at the seed resolution (22,800 points).
+  # Mixed from 1e-4 s (its reference), the irreducible from the seed's 1e-5 s.
   for dt in 1e-5 1e-4 5e-4 1e-3 2e-3; do
     for f in irreducible mixed; do
+      [ "$f-$dt" = "mixed-1e-5" ] && continue
       run "dt_${dt}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --set solver.dt=$dt \
         --set output.every=0.008
+    done
+  done
+fi
+
+if want locking; then
+  # Locking diagnostic on the quick grid with one-way ("right") diagonals, the pattern that locks
+  # most, to T = 1.2: does a near-incompressible elasticity (nu = 0.45, 0.49) make the
+  # formulations differ where nu = 0.29 does not?
+  for nu in 0.29 0.45 0.49; do
+    for f in irreducible mixed; do
+      run "locking_nu${nu}_$f" cases/column_collapse_quick.toml --set grid.diagonal=right \
+        --set materials.sand.poisson_ratio=$nu --set solver.formulation=$f --set solver.end_time=0.1
     done
   done
 fi
@@ -78,6 +95,14 @@ if want seed; then
   done
 fi
 
+if want perf; then
+  # Timings on both cores with nothing else running: the seed-resolution wall case to T = 0.8
+  # (the free column's come from the seed runs' time series, wall_time at T = 0.8).
+  for f in irreducible mixed; do
+    run "perf_wall_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --until 0.066
+  done
+fi
+
 if want figures; then
   $T plot "$OUT/seed_irreducible" > /dev/null
   $T plot "$OUT/seed_mixed" > /dev/null
@@ -86,4 +111,5 @@ if want figures; then
              "$OUT"/mesh_0.016_mixed "$OUT"/mesh_0.008_mixed "$OUT"/seed_mixed --out "$DOC/mesh" --table-only
   $T compare "$OUT"/ratio_*_mixed "$OUT"/ratio_*_irreducible --out "$DOC/ratios" --table-only --laws
   $T compare "$OUT"/dt_*_irreducible "$OUT"/dt_*_mixed --out "$DOC/dt" --table-only
+  $T compare "$OUT"/locking_*_irreducible "$OUT"/locking_*_mixed --out "$DOC/locking" --table-only
 fi

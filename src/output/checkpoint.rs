@@ -106,7 +106,9 @@ pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut r = R(&bytes, 0);
     let magic = r.take(8)?;
-    if magic != MAGIC {
+    // Version 1 had no wall times: it still resumes, with the earlier sessions' times unknown (0).
+    let v1 = magic == b"TALUSCK1";
+    if magic != MAGIC && !v1 {
         return Err(if magic.starts_with(b"TALUSCK") {
             format!("{}: a checkpoint of another talus version; rerun without --resume", path.display())
         } else {
@@ -119,8 +121,11 @@ pub fn read(path: &Path) -> Result<(Clock, Particles), String> {
     let dt = r.f()?;
     let newton_iterations = r.u()?;
     let step_cuts = r.u()?;
-    let wall_seconds = r.f()?;
-    let phase_seconds = PhaseTimes { locate: r.f()?, p2g: r.f()?, equations: r.f()?, assemble: r.f()?, solve: r.f()?, g2p: r.f()? };
+    let (wall_seconds, phase_seconds) = if v1 {
+        (0.0, PhaseTimes::default())
+    } else {
+        (r.f()?, PhaseTimes { locate: r.f()?, p2g: r.f()?, equations: r.f()?, assemble: r.f()?, solve: r.f()?, g2p: r.f()? })
+    };
     let n = r.u()? as usize;
     let mut p = Particles::default();
     for _ in 0..n {
