@@ -50,10 +50,14 @@ fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
 
 #[test]
 fn quick_wall_column_runout_is_near_the_laboratory_law() {
-    // Lajeunesse et al. (2005): (L_f − l₀)/l₀ ≈ 1.2 a = 1.8 at a = 1.5. A continuum with a
-    // constant friction angle is known to over-predict the runout of a collapsing column (no
-    // rate dependence, no grain-scale dissipation; 20-50% in the MPM literature at a ≈ 1.5),
-    // and the quick grid adds its own error; the band is therefore [0.8, 1.6] × 1.8 = [1.44, 2.88].
+    // Lajeunesse et al. (2005): (L_f − l₀)/l₀ ≈ 1.2 a = 1.8 at a = 1.5. The band is a regression
+    // band around that law, [0.8, 1.6] × 1.8 = [1.44, 2.88], and its two sides have different
+    // reasons. Below: a run that stops more than 20% short of the experiments has been arrested
+    // numerically (a PIC share of 0.05 does that: runout 1.1 on the quick free column,
+    // docs/column-study.md). Above: a continuum with a constant friction coefficient (no rate
+    // dependence) over-predicts the runout; the study measures 1.48 × the law for this case at
+    // 0.008 m cells (runout 2.67) with the seed-resolution answer within 2% of it, and 1.3-1.65 ×
+    // over a = 0.5-3; 1.6 leaves 8% for the quick grid's own error (0.01 m cells: 2.67 as well).
     let (s, dir) = collapse(
         "cases/column_collapse_wall.toml",
         "wall",

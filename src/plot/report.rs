@@ -197,6 +197,20 @@ fn noise_at(run: &RunOutput, at: f64) -> Result<Option<f64>, String> {
     Ok(Some(pressure_noise(&s.x, p, m, 2.0 * h) / 1e3))
 }
 
+/// When the right front has covered 95% of its final travel, in units of τ_c = √(h₀/g) (the
+/// experiments' "spreading stops at ≈ 3 τ_c"; rest by kinetic energy comes later).
+fn front95_tau(run: &RunOutput, g: f64) -> Option<f64> {
+    let t = run.series.column("time")?;
+    let f = run.series.column("front_right")?;
+    let h0 = case_value(&run.dir, &["scales", "height"])?;
+    let (f0, f1) = (*f.first()?, *f.last()?);
+    if f1 <= f0 {
+        return None;
+    }
+    let k = f.iter().position(|&v| v - f0 >= 0.95 * (f1 - f0))?;
+    Some(t[k] / (h0 / g).sqrt())
+}
+
 /// Linear interpolation of a time-series column at clock value `at`.
 fn series_at(run: &RunOutput, column: &str, at: f64) -> Option<f64> {
     let x = run.series.column("T").or_else(|| run.series.column("time"))?;
@@ -225,7 +239,12 @@ fn fmt(v: Option<f64>, digits: usize) -> String {
 /// `talus compare`: figures and a markdown table for several runs; returns the files written.
 pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let runs: Vec<RunOutput> = dirs.iter().map(|d| RunOutput::open(d)).collect::<Result<_, _>>()?;
+    let mut runs: Vec<RunOutput> = dirs.iter().map(|d| RunOutput::open(d)).collect::<Result<_, _>>()?;
+    if opts.laws {
+        // Aspect-ratio study: rows and curves in order of a (directory globs sort "1.5" before "1").
+        let a = |r: &RunOutput| case_value(&r.dir, &["scales", "height"]).unwrap_or(0.0) / case_value(&r.dir, &["scales", "length"]).unwrap_or(1.0);
+        runs.sort_by(|p, q| a(p).total_cmp(&a(q)));
+    }
     let label = |r: &RunOutput| format!("{} ({})", r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(), r.label);
     let mut written = Vec::new();
 
@@ -266,11 +285,11 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     let t_ref = 0.8;
     if opts.laws {
         md.push_str(
-            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | rest t/τ_c | steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | rest t/τ_c | front 95% t/τ_c | steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         );
     } else {
         md.push_str(&format!(
-            "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | max height at T = {t_ref} (m) | pressure noise at T = {t_ref} (kPa) | rest T | rest t/τ_c | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+            "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | max height at T = {t_ref} (m) | pressure noise at T = {t_ref} (kPa) | rest T | rest t/τ_c | front 95% t/τ_c | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         ));
     }
     let mut law_points: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
@@ -286,7 +305,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             let a0 = a.unwrap_or(f64::NAN);
             let (lo, hi) = height_law(a0);
             md.push_str(&format!(
-                "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} | {} |\n",
+                "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} | {} | {} |\n",
                 label(r),
                 a0,
                 fmt(num(&col["runout_right"]), 2),
@@ -296,6 +315,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 hi,
                 fmt(num(&col["rest_dimensionless_time"]), 2),
                 fmt(rest_tau, 2),
+                fmt(front95_tau(r, g), 2),
                 s["steps"],
                 fmt(num(&s["wall_seconds"]), 0)
             ));
@@ -316,7 +336,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             let angle = |k: usize| series_at(r, &format!("corner_angle_{k}"), t_ref);
             let angles = [angle(1), angle(2)].iter().flatten().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" / ");
             md.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 label(r),
                 fmt(case_value(&r.dir, &["grid", "cell_size"]), 4),
                 case_value(&r.dir, &["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
@@ -331,17 +351,13 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 fmt(noise_at(r, t_ref)?, 2),
                 fmt(num(&col["rest_dimensionless_time"]), 2),
                 fmt(rest_tau, 2),
+                fmt(front95_tau(r, g), 2),
                 s["steps"],
                 fmt(num(&s["mean_iterations_per_step"]), 2),
                 s["step_cuts"],
                 fmt(num(&s["wall_seconds"]), 0)
             ));
         }
-    }
-    for (_, ro, h) in &mut law_points {
-        // Directory globs sort "1.5" before "1": draw the curves in order of a.
-        ro.sort_by(|p, q| p.0.total_cmp(&q.0));
-        h.sort_by(|p, q| p.0.total_cmp(&q.0));
     }
     if opts.laws && !law_points.is_empty() {
         let a_grid: Vec<f64> = (1..=60).map(|k| 0.05 * k as f64).collect();
