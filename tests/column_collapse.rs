@@ -69,3 +69,25 @@ fn quick_wall_column_runout_is_near_the_laboratory_law() {
     assert!((1.44..=2.88).contains(&runout), "runout {runout}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_wall_column_run_resumes_to_the_same_numbers() {
+    // The wall case has undefined (NaN) left-front columns in its time series; the checkpoint
+    // must carry them through a resume. Coarse and short: 0.02 m cells, 30 steps of 1e-3 s.
+    let o: Vec<String> = ["grid.cell_size=0.02", "grid.max=[0.6,0.2]", "solver.dt=1e-3", "solver.end_time=0.03", "output.every=0.01"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let case = Case::load(Path::new("cases/column_collapse_wall.toml"), &o).unwrap();
+    let (a, b) = (tmp("wall-whole"), tmp("wall-halves"));
+    let opts = |d: &PathBuf, resume, until| RunOptions { out_dir: d.clone(), resume, verbose: false, until };
+    let whole = run(&case, &opts(&a, false, None), &mut ()).unwrap();
+    run(&case, &opts(&b, false, Some(0.02)), &mut ()).unwrap();
+    let resumed = run(&case, &opts(&b, true, None), &mut ()).unwrap();
+    assert!(whole.finished && resumed.finished && resumed.steps == whole.steps);
+    let (sa, sb) = (read_series(&a.join("time_series.csv")).unwrap(), read_series(&b.join("time_series.csv")).unwrap());
+    assert_eq!(sa.column("front_right").unwrap(), sb.column("front_right").unwrap());
+    assert!(sb.column("front_left").unwrap().iter().all(|v| v.is_nan()));
+    std::fs::remove_dir_all(&a).ok();
+    std::fs::remove_dir_all(&b).ok();
+}

@@ -18,7 +18,24 @@ pub struct OutputIndex {
     pub particles: Vec<(f64, String)>,
     pub grid: Vec<(f64, String)>,
     pub columns: Vec<String>,
+    /// Rows may hold NaN (a quantity undefined for the case, e.g. the left front of a column
+    /// against a wall); JSON has no NaN, so it is stored as null.
+    #[serde(with = "nan_as_null")]
     pub rows: Vec<Vec<f64>>,
+}
+
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(rows: &[Vec<f64>], s: S) -> Result<S::Ok, S::Error> {
+        let opt: Vec<Vec<Option<f64>>> = rows.iter().map(|r| r.iter().map(|v| (!v.is_nan()).then_some(*v)).collect()).collect();
+        opt.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Vec<f64>>, D::Error> {
+        let opt = Vec::<Vec<Option<f64>>>::deserialize(d)?;
+        Ok(opt.into_iter().map(|r| r.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect()).collect())
+    }
 }
 
 pub struct OutputWriter {
@@ -76,5 +93,25 @@ impl OutputWriter {
         if let Some(col) = self.index.columns.iter().position(|c| c == "time") {
             self.index.rows.retain(|r| keep(r[col]));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_index_with_undefined_values_survives_the_round_trip() {
+        // A column against a wall has no left front: NaN in the table must read back as NaN
+        // (resuming such a run once failed here).
+        let index = OutputIndex {
+            particles: vec![(0.0, "particles_00000.vtu".into())],
+            grid: vec![],
+            columns: vec!["time".into(), "front_left".into()],
+            rows: vec![vec![0.0, f64::NAN], vec![0.5, 1.25]],
+        };
+        let back: OutputIndex = serde_json::from_str(&serde_json::to_string(&index).unwrap()).unwrap();
+        assert_eq!(back.rows[1], vec![0.5, 1.25]);
+        assert!(back.rows[0][1].is_nan() && back.rows[0][0] == 0.0);
     }
 }
