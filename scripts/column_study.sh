@@ -12,9 +12,11 @@ cargo build --release --quiet
 OUT=out/study
 DOC=docs/study
 mkdir -p "$OUT" "$DOC"
-# A private copy of the binary: rebuilding during a long study does not change its runs.
-cmp -s target/release/talus "$OUT/talus" || cp target/release/talus "$OUT/talus"
-T=$OUT/talus
+# A private copy of the binary: rebuilding during a long study does not change its runs (one
+# per invocation, so that two can run at once).
+T=$(mktemp "$OUT/talus.XXXXXX")
+trap 'rm -f "$T"' EXIT
+cp target/release/talus "$T"
 parts=("$@")
 [ ${#parts[@]} -eq 0 ] && parts=(seed08 mesh ratios dt locking seed perf figures)
 want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
@@ -28,13 +30,16 @@ run() {
   local resume=()
   [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume)
   echo "== $name ${resume[*]}"
-  $T run "$case" --out "$OUT/$name" --quiet ${THREADS:+--threads $THREADS} "${resume[@]}" "$@" | tail -n 8
+  # A failed run is reported and the study goes on (its summary.json says why; rerunning resumes it).
+  if ! $T run "$case" --out "$OUT/$name" --quiet ${THREADS:+--threads $THREADS} "${resume[@]}" "$@" | tail -n 8; then
+    echo "== $name FAILED"
+  fi
 }
 
 if want seed08; then
   # Seed resolution to T = 0.8 only (t = 0.066 s): the corner comparison of the seed's Fig. 2.
   for f in irreducible mixed; do
-    if [ -f "$OUT/seed_$f/summary.json" ] && python3 -c "import json,sys; sys.exit(json.load(open('$OUT/seed_$f/summary.json'))['simulated_time'] < 0.07)"; then
+    if [ -f "$OUT/seed_$f/summary.json" ] && awk -F'[:,]' '/"simulated_time"/ { exit !($2 >= 0.07) }' "$OUT/seed_$f/summary.json"; then
       echo "== seed_$f: past T = 0.8"; continue
     fi
     run "seed_$f" cases/column_collapse.toml --set solver.formulation=$f --until 0.07
@@ -53,10 +58,9 @@ fi
 
 if want ratios; then
   # Wall case at aspect ratios a = h0/l0 (l0 = 0.1 m), 0.008 m cells, dt = 1e-4 s.
-  # Irreducible only (the formulations agree on this problem, §1-3 of the study).
   for a in 0.5 1 1.5 2 3; do
-    h0=$(python3 -c "print(round($a * 0.1, 6))")
-    for f in irreducible; do
+    h0=$(awk "BEGIN { print $a * 0.1 }")
+    for f in irreducible mixed; do
       run "ratio_${a}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f \
         --set grid.cell_size=0.008 --set grid.max=[1.0,0.32] --set bodies.0.max=[0.1,$h0] \
         --set scales.height=$h0 --set solver.dt=1e-4 --set solver.end_time=1.2 --set output.every=0.008
@@ -66,10 +70,8 @@ fi
 
 if want dt; then
   # Time step study on the wall case at the seed resolution (22,800 points).
-  # Mixed from 1e-4 s (its reference), the irreducible from the seed's 1e-5 s.
   for dt in 1e-5 1e-4 5e-4 1e-3 2e-3; do
     for f in irreducible mixed; do
-      [ "$f-$dt" = "mixed-1e-5" ] && continue
       run "dt_${dt}_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --set solver.dt=$dt \
         --set output.every=0.008
     done

@@ -80,10 +80,11 @@ impl Simulation {
     pub fn advance_to(&mut self, target: f64, obs: &mut dyn StepObserver) -> Result<(), RunError> {
         let mut cuts = 0;
         while target - self.time > 1e-9 * self.dt {
-            let dt = self.dt.min(target - self.time);
+            let remaining = target - self.time;
+            let dt = step_size(remaining, self.dt);
             match self.stepper.step(&self.model, &mut self.particles, dt) {
                 Ok(report) => {
-                    self.time = if (target - self.time - dt).abs() <= 1e-9 * dt { target } else { self.time + dt };
+                    self.time = if dt == remaining { target } else { self.time + dt };
                     self.steps += 1;
                     self.stats.newton_iterations += report.newton.iterations as u64;
                     self.stats.max_unknowns = self.stats.max_unknowns.max(report.unknowns);
@@ -114,5 +115,39 @@ impl Simulation {
         }
         self.time = self.time.max(target);
         Ok(())
+    }
+}
+
+/// The next step towards an output time `remaining` ahead, at the current step `dt`: `dt`, or
+/// the whole remainder when it is at most 0.1% longer than `dt`. Summing steps accumulates
+/// round-off in the clock (≈ 1e-13 s over a few hundred steps near t = 0.5 s); without the
+/// 0.1% allowance that residue became a step of 1e-14 s, whose inertia term M/(β Δt²) swamps
+/// the residual in round-off, so Newton could not converge and cutting the step made it worse.
+pub fn step_size(remaining: f64, dt: f64) -> f64 {
+    if remaining <= dt * (1.0 + 1e-3) { remaining } else { dt }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::step_size;
+
+    #[test]
+    fn no_sliver_step_before_an_output_time() {
+        // The interval [0.496, 0.504] at Δt = 1e-5 s that once ended in a 1.4e-14 s step.
+        for (t0, t1, dt) in [(0.496, 0.504, 1e-5), (0.0, 0.066, 1e-5), (0.3, 0.304125, 1e-5), (1.0, 1.7, 0.1)] {
+            let (mut t, mut steps, mut smallest) = (t0, 0, f64::INFINITY);
+            while t1 - t > 1e-9 * dt {
+                let remaining = t1 - t;
+                let h = step_size(remaining, dt);
+                smallest = smallest.min(h);
+                t = if h == remaining { t1 } else { t + h };
+                steps += 1;
+            }
+            let expect = ((t1 - t0) / dt - 1e-6).ceil() as usize;
+            assert_eq!(steps, expect, "[{t0}, {t1}] dt {dt}");
+            // Only a genuine fraction of Δt (the half step of 412.5 Δt intervals) may be shorter.
+            let fraction = (t1 - t0) / dt - ((t1 - t0) / dt).floor();
+            assert!(smallest >= dt * fraction.min(1.0).max(1e-3) * (1.0 - 1e-6) || fraction < 1e-6 && smallest >= dt * (1.0 - 1e-3), "[{t0}, {t1}]: {smallest}");
+        }
     }
 }
