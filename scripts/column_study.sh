@@ -16,7 +16,7 @@ mkdir -p "$OUT" "$DOC"
 # per invocation, so that two can run at once).
 T=$(mktemp "$OUT/talus.XXXXXX")
 trap 'rm -f "$T"' EXIT
-cp target/release/talus "$T"
+cp target/release/talus "$T" && chmod +x "$T"
 parts=("$@")
 [ ${#parts[@]} -eq 0 ] && parts=(seed08 mesh ratios dt locking seed perf figures)
 want() { for p in "${parts[@]}"; do [ "$p" = "$1" ] && return 0; done; return 1; }
