@@ -98,10 +98,11 @@ if want seed; then
 fi
 
 if want perf; then
-  # Timings on both cores with nothing else running: the seed-resolution wall case to T = 0.8
-  # (the free column's come from the seed runs' time series, wall_time at T = 0.8).
+  # Timings to T = 0.8 (t = 0.066 s) at the seed's resolution, on both cores with nothing else
+  # running (issue #5's targets: wall case < 2 min, free column < 4 min).
   for f in irreducible mixed; do
     run "perf_wall_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --until 0.066
+    run "perf_free_$f" cases/column_collapse.toml --set solver.formulation=$f --until 0.066
   done
 fi
 
