@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The granular column collapse study (issue #5, docs/column-study.md): every run, figure and table.
-#   scripts/column_study.sh            # all parts (about 2 hours on 2 cores)
+#   scripts/column_study.sh            # all parts (about 3 hours on 2 cores)
 #   scripts/column_study.sh seed mesh  # some parts: seed08 (seed runs to T = 0.8 only) mesh ratios dt
 #                                      # locking seed perf figures
 #   THREADS=1 scripts/column_study.sh ratios & THREADS=1 scripts/column_study.sh seed   # two at once
@@ -112,7 +112,9 @@ if want figures; then
   $T compare "$OUT/seed_irreducible" "$OUT/seed_mixed" --out "$DOC/seed" --at 0,0.2,0.4,0.6,0.8,1.6,3.2
   $T compare "$OUT"/mesh_0.016_irreducible "$OUT"/mesh_0.008_irreducible "$OUT"/seed_irreducible \
              "$OUT"/mesh_0.016_mixed "$OUT"/mesh_0.008_mixed "$OUT"/seed_mixed --out "$DOC/mesh" --table-only
-  $T compare "$OUT"/ratio_*_mixed "$OUT"/ratio_*_irreducible --out "$DOC/ratios" --table-only --laws
-  $T compare "$OUT"/dt_*_irreducible "$OUT"/dt_*_mixed --out "$DOC/dt" --table-only
+  $T compare "$OUT"/ratio_*_irreducible "$OUT"/ratio_*_mixed --out "$DOC/ratios" --table-only --laws
+  $T compare "$OUT"/dt_{1e-5,1e-4,5e-4,1e-3,2e-3}_irreducible "$OUT"/dt_{1e-5,1e-4,5e-4,1e-3,2e-3}_mixed \
+             --out "$DOC/dt" --table-only
   $T compare "$OUT"/locking_*_irreducible "$OUT"/locking_*_mixed --out "$DOC/locking" --table-only
+  $T compare "$OUT"/perf_* --out "$DOC/perf" --table-only
 fi

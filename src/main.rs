@@ -190,7 +190,12 @@ fn print_summary(s: &Summary, out: &Path) {
         s.wall_seconds,
         s.threads,
         if s.threads == 1 { "" } else { "s" },
-        p.locate, p.p2g, p.equations, p.assemble, p.solve, p.g2p
+        p.locate,
+        p.p2g,
+        p.equations,
+        p.assemble,
+        p.solve,
+        p.g2p
     );
     println!(
         // In the mixed formulation the stored energy is the mixed (pressure) form, which can be negative.

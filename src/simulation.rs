@@ -147,7 +147,8 @@ mod tests {
             assert_eq!(steps, expect, "[{t0}, {t1}] dt {dt}");
             // Only a genuine fraction of Δt (the half step of 412.5 Δt intervals) may be shorter.
             let fraction = (t1 - t0) / dt - ((t1 - t0) / dt).floor();
-            assert!(smallest >= dt * fraction.min(1.0).max(1e-3) * (1.0 - 1e-6) || fraction < 1e-6 && smallest >= dt * (1.0 - 1e-3), "[{t0}, {t1}]: {smallest}");
+            let floor = if fraction < 1e-6 { dt * (1.0 - 1e-3) } else { dt * fraction.clamp(1e-3, 1.0) * (1.0 - 1e-6) };
+            assert!(smallest >= floor, "[{t0}, {t1}]: {smallest}");
         }
     }
 }

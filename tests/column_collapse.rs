@@ -55,9 +55,10 @@ fn quick_wall_column_runout_is_near_the_laboratory_law() {
     // reasons. Below: a run that stops more than 20% short of the experiments has been arrested
     // numerically (a PIC share of 0.05 does that: runout 1.1 on the quick free column,
     // docs/column-study.md). Above: a continuum with a constant friction coefficient (no rate
-    // dependence) over-predicts the runout; the study measures 1.48 × the law for this case at
-    // 0.008 m cells (runout 2.67) with the seed-resolution answer within 2% of it, and 1.3-1.65 ×
-    // over a = 0.5-3; 1.6 leaves 8% for the quick grid's own error (0.01 m cells: 2.67 as well).
+    // dependence) over-predicts the runout: the study measures 2.83 (1.57 × the law) for this
+    // case at the seed's resolution, 2.67 (1.48 ×) at 0.008 m cells, and 1.25-1.65 × over
+    // a = 0.5-3. 1.6 × is about the top of that measured range, which the quick grid (0.01 m cells,
+    // 2.67 in CI) must not leave.
     let (s, dir) = collapse(
         "cases/column_collapse_wall.toml",
         "wall",

@@ -1,8 +1,8 @@
 //! `talus plot DIR` and `talus compare DIR…`: figures from a run's output folder.
 
 use super::figures::{Colouring, Curve, Panel, configurations, curves, field_range};
-use crate::output::read::{Series, Snapshot, read_pvd, read_series, read_snapshot};
 use crate::measure::pressure_noise::pressure_noise;
+use crate::output::read::{Series, Snapshot, read_pvd, read_series, read_snapshot};
 use std::path::{Path, PathBuf};
 
 /// A run's output read back.
@@ -242,7 +242,9 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     let mut runs: Vec<RunOutput> = dirs.iter().map(|d| RunOutput::open(d)).collect::<Result<_, _>>()?;
     if opts.laws {
         // Aspect-ratio study: rows and curves in order of a (directory globs sort "1.5" before "1").
-        let a = |r: &RunOutput| case_value(&r.dir, &["scales", "height"]).unwrap_or(0.0) / case_value(&r.dir, &["scales", "length"]).unwrap_or(1.0);
+        let a = |r: &RunOutput| {
+            case_value(&r.dir, &["scales", "height"]).unwrap_or(0.0) / case_value(&r.dir, &["scales", "length"]).unwrap_or(1.0)
+        };
         runs.sort_by(|p, q| a(p).total_cmp(&a(q)));
     }
     let label = |r: &RunOutput| format!("{} ({})", r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(), r.label);
@@ -341,8 +343,8 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 fmt(case_value(&r.dir, &["grid", "cell_size"]), 4),
                 case_value(&r.dir, &["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
                 s["particles"],
-                fmt(num(&col["runout_right"]), 2),
-                fmt(num(&col["runout_left"]), 2),
+                fmt(num(&col["runout_right"]), 3),
+                fmt(num(&col["runout_left"]), 3),
                 fmt(num(&col["height_ratio"]), 3),
                 if corners.is_empty() { "–".into() } else { corners },
                 if angles.is_empty() { "–".into() } else { angles },
