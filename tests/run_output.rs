@@ -80,8 +80,9 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
 fn an_interrupted_run_resumes_to_the_same_numbers() {
     let (a, b) = (tmp("whole"), tmp("halves"));
     let whole = run(&case(&[]), &opts(&a), &mut ()).unwrap();
-    let first = run(&case(&[]), &RunOptions { until: Some(0.02), ..opts(&b) }, &mut ()).unwrap();
-    assert!(!first.finished && (first.simulated_time - 0.02).abs() < 1e-12);
+    // Three quarters first, so that the last session alone would take less time than the first.
+    let first = run(&case(&[]), &RunOptions { until: Some(0.03), ..opts(&b) }, &mut ()).unwrap();
+    assert!(!first.finished && (first.simulated_time - 0.03).abs() < 1e-12);
     let second = run(&case(&[]), &RunOptions { resume: true, ..opts(&b) }, &mut ()).unwrap();
     assert!(second.finished && second.steps == 20);
     // Totals are cumulative over the sessions: wall time and phase times include the first half's.

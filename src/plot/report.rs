@@ -11,18 +11,55 @@ pub struct RunOutput {
     pub label: String,
     pub series: Series,
     pub snapshots: Vec<(f64, String)>,
+    /// summary.json and case.toml, read once (Null / an empty table when missing).
+    summary: serde_json::Value,
+    case: toml::Value,
 }
 
 impl RunOutput {
     pub fn open(dir: &Path) -> Result<Self, String> {
         let series = read_series(&dir.join("time_series.csv"))?;
         let snapshots = read_pvd(&dir.join("particles.pvd"))?;
-        let label = std::fs::read_to_string(dir.join("summary.json"))
+        let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
-            .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
-            .and_then(|v| v["formulation"].as_str().map(|s| s.to_string()))
+            .and_then(|s| serde_json::from_str(&s).ok())
+            .unwrap_or(serde_json::Value::Null);
+        let case = std::fs::read_to_string(dir.join("case.toml"))
+            .ok()
+            .and_then(|s| toml::from_str(&s).ok())
+            .unwrap_or_else(|| toml::Value::Table(Default::default()));
+        let label = summary["formulation"]
+            .as_str()
+            .map(|s| s.to_string())
             .unwrap_or_else(|| dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default());
-        Ok(Self { dir: dir.to_path_buf(), label, series, snapshots })
+        Ok(Self { dir: dir.to_path_buf(), label, series, snapshots, summary, case })
+    }
+
+    /// A number of the case as run, by key path (e.g. `["grid", "cell_size"]`).
+    fn case_value(&self, path: &[&str]) -> Option<f64> {
+        let mut v = &self.case;
+        for p in path {
+            v = v.get(p)?;
+        }
+        v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+    }
+
+    /// |g| of the case (loads.gravity; the schema's default when absent).
+    fn gravity(&self) -> f64 {
+        match self.case.get("loads").and_then(|l| l.get("gravity")).and_then(|g| g.as_array()) {
+            Some(g) => g.iter().filter_map(|c| c.as_float()).map(|c| c * c).sum::<f64>().sqrt(),
+            None => 9.81,
+        }
+    }
+
+    /// Aspect ratio a = h₀/l₀ from the case's [scales].
+    fn aspect_ratio(&self) -> Option<f64> {
+        Some(self.case_value(&["scales", "height"])? / self.case_value(&["scales", "length"])?)
+    }
+
+    /// The collapse time scale τ_c = √(h₀/g).
+    fn tau_c(&self) -> Option<f64> {
+        Some((self.case_value(&["scales", "height"])? / self.gravity()).sqrt())
     }
 
     /// Dimensionless time of each snapshot (or the time, when no scales were given).
@@ -155,36 +192,11 @@ pub struct CompareOptions {
     pub laws: bool,
 }
 
-/// A summary.json read back (only what the tables use).
-fn summary(dir: &Path) -> serde_json::Value {
-    std::fs::read_to_string(dir.join("summary.json")).ok().and_then(|s| serde_json::from_str(&s).ok()).unwrap_or(serde_json::Value::Null)
-}
-
-fn case_value(dir: &Path, path: &[&str]) -> Option<f64> {
-    let text = std::fs::read_to_string(dir.join("case.toml")).ok()?;
-    let mut v: toml::Value = toml::from_str(&text).ok()?;
-    for p in path {
-        v = v.get(p)?.clone();
-    }
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
-}
-
-/// |g| of a run's case (loads.gravity; the schema's default when absent).
-fn gravity(dir: &Path) -> f64 {
-    let text = std::fs::read_to_string(dir.join("case.toml")).unwrap_or_default();
-    let v: Option<toml::Value> = toml::from_str(&text).ok();
-    let g = v.as_ref().and_then(|v| v.get("loads")?.get("gravity")?.as_array().cloned());
-    match g {
-        Some(g) => g.iter().filter_map(|c| c.as_float()).map(|c| c * c).sum::<f64>().sqrt(),
-        None => 9.81,
-    }
-}
-
 /// Pressure noise (kPa, [`pressure_noise`]) of the snapshot at clock `at`, over bins of two grid
 /// cells; `None` when the run stops before `at`.
 fn noise_at(run: &RunOutput, at: f64) -> Result<Option<f64>, String> {
     let (clock, _) = run.snapshot_clock();
-    let (Some(&last), Some(h)) = (clock.last(), case_value(&run.dir, &["grid", "cell_size"])) else {
+    let (Some(&last), Some(h)) = (clock.last(), run.case_value(&["grid", "cell_size"])) else {
         return Ok(None);
     };
     if last < at - 1e-6 {
@@ -199,16 +211,15 @@ fn noise_at(run: &RunOutput, at: f64) -> Result<Option<f64>, String> {
 
 /// When the right front has covered 95% of its final travel, in units of τ_c = √(h₀/g) (the
 /// experiments' "spreading stops at ≈ 3 τ_c"; rest by kinetic energy comes later).
-fn front95_tau(run: &RunOutput, g: f64) -> Option<f64> {
+fn front95_tau(run: &RunOutput) -> Option<f64> {
     let t = run.series.column("time")?;
     let f = run.series.column("front_right")?;
-    let h0 = case_value(&run.dir, &["scales", "height"])?;
     let (f0, f1) = (*f.first()?, *f.last()?);
     if f1 <= f0 {
         return None;
     }
     let k = f.iter().position(|&v| v - f0 >= 0.95 * (f1 - f0))?;
-    Some(t[k] / (h0 / g).sqrt())
+    Some(t[k] / run.tau_c()?)
 }
 
 /// Linear interpolation of a time-series column at clock value `at`.
@@ -242,9 +253,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     let mut runs: Vec<RunOutput> = dirs.iter().map(|d| RunOutput::open(d)).collect::<Result<_, _>>()?;
     if opts.laws {
         // Aspect-ratio study: rows and curves in order of a (directory globs sort "1.5" before "1").
-        let a = |r: &RunOutput| {
-            case_value(&r.dir, &["scales", "height"]).unwrap_or(0.0) / case_value(&r.dir, &["scales", "length"]).unwrap_or(1.0)
-        };
+        let a = |r: &RunOutput| r.aspect_ratio().unwrap_or(0.0);
         runs.sort_by(|p, q| a(p).total_cmp(&a(q)));
     }
     let label = |r: &RunOutput| format!("{} ({})", r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(), r.label);
@@ -296,15 +305,13 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     }
     let mut law_points: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
     for r in &runs {
-        let s = summary(&r.dir);
+        let s = &r.summary;
         let col = &s["column"];
         let num = |v: &serde_json::Value| v.as_f64();
-        let a = case_value(&r.dir, &["scales", "height"]).zip(case_value(&r.dir, &["scales", "length"])).map(|(h, l)| h / l);
         // Time to rest in units of τ_c = √(h₀/g) (the experiments stop at ≈ 3 τ_c).
-        let g = gravity(&r.dir);
-        let rest_tau = num(&col["rest_time"]).zip(case_value(&r.dir, &["scales", "height"])).map(|(t, h)| t / (h / g).sqrt());
+        let rest_tau = num(&col["rest_time"]).zip(r.tau_c()).map(|(t, tau)| t / tau);
         if opts.laws {
-            let a0 = a.unwrap_or(f64::NAN);
+            let a0 = r.aspect_ratio().unwrap_or(f64::NAN);
             let (lo, hi) = height_law(a0);
             md.push_str(&format!(
                 "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} | {} | {} |\n",
@@ -317,7 +324,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 hi,
                 fmt(num(&col["rest_dimensionless_time"]), 2),
                 fmt(rest_tau, 2),
-                fmt(front95_tau(r, g), 2),
+                fmt(front95_tau(r), 2),
                 s["steps"],
                 fmt(num(&s["wall_seconds"]), 0)
             ));
@@ -340,8 +347,8 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             md.push_str(&format!(
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 label(r),
-                fmt(case_value(&r.dir, &["grid", "cell_size"]), 4),
-                case_value(&r.dir, &["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
+                fmt(r.case_value(&["grid", "cell_size"]), 4),
+                r.case_value(&["solver", "dt"]).map(|v| format!("{v:e}")).unwrap_or_default(),
                 s["particles"],
                 fmt(num(&col["runout_right"]), 3),
                 fmt(num(&col["runout_left"]), 3),
@@ -353,7 +360,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
                 fmt(noise_at(r, t_ref)?, 2),
                 fmt(num(&col["rest_dimensionless_time"]), 2),
                 fmt(rest_tau, 2),
-                fmt(front95_tau(r, g), 2),
+                fmt(front95_tau(r), 2),
                 s["steps"],
                 fmt(num(&s["mean_iterations_per_step"]), 2),
                 s["step_cuts"],
@@ -362,33 +369,22 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         }
     }
     if opts.laws && !law_points.is_empty() {
-        let a_grid: Vec<f64> = (1..=60).map(|k| 0.05 * k as f64).collect();
-        let mut cs = vec![Curve {
-            name: "experiments (Lajeunesse et al. 2005)".into(),
-            points: a_grid.iter().map(|&a| (a, runout_law(a))).collect(),
-            colour: 5,
+        // A law drawn as a dashed curve over a = 0.05 … 3.
+        let law = |name: &str, colour: usize, f: &dyn Fn(f64) -> f64| Curve {
+            name: name.into(),
+            points: (1..=60).map(|k| 0.05 * k as f64).map(|a| (a, f(a))).collect(),
+            colour,
             dashed: true,
-        }];
+        };
+        let mut cs = vec![law("experiments (Lajeunesse et al. 2005)", 5, &runout_law)];
         for (i, (name, ro, _)) in law_points.iter().enumerate() {
             cs.push(Curve { name: format!("talus {name}"), points: ro.clone(), colour: i, dashed: false });
         }
         let path = out.join("runout_vs_a.png");
         curves(&path, "Relative runout against aspect ratio", "a = h₀/l₀", "(L_f − l₀)/l₀", &cs, &[])?;
         written.push(path);
-        let mut hs = vec![
-            Curve {
-                name: "experiments, low (a^1/3)".into(),
-                points: a_grid.iter().map(|&a| (a, height_law(a).0)).collect(),
-                colour: 5,
-                dashed: true,
-            },
-            Curve {
-                name: "experiments, high (a^0.4)".into(),
-                points: a_grid.iter().map(|&a| (a, height_law(a).1)).collect(),
-                colour: 4,
-                dashed: true,
-            },
-        ];
+        let mut hs =
+            vec![law("experiments, low (a^1/3)", 5, &|a| height_law(a).0), law("experiments, high (a^0.4)", 4, &|a| height_law(a).1)];
         for (i, (name, _, h)) in law_points.iter().enumerate() {
             hs.push(Curve { name: format!("talus {name}"), points: h.clone(), colour: i, dashed: false });
         }
