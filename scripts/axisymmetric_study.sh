@@ -26,7 +26,7 @@ for a in "${ratios[@]}"; do
     echo "== $name: done"; continue
   fi
   resume=()
-  [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume)
+  [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume) || resume=(--overwrite)
   echo "== $name (h0 = $h0 m, grid 0..$rmax × 0..$rmax × 0..$zmax m) ${resume[*]}"
   $T run cases/column_collapse_3d_quick.toml --out "$OUT/$name" --quiet ${THREADS:+--threads $THREADS} "${resume[@]}" \
     --set "bodies.0.height=$h0" --set "scales.height=$h0" --set "grid.max=[$rmax,$rmax,$zmax]" \

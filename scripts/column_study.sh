@@ -28,7 +28,7 @@ run() {
     echo "== $name: done"; return
   fi
   local resume=()
-  [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume)
+  [ -f "$OUT/$name/checkpoint.bin" ] && resume=(--resume) || resume=(--overwrite)
   echo "== $name ${resume[*]}"
   # A failed run is reported and the study goes on (its summary.json says why; rerunning resumes it).
   if ! $T run "$case" --out "$OUT/$name" --quiet ${THREADS:+--threads $THREADS} "${resume[@]}" "$@" | tail -n 8; then

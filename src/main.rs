@@ -42,10 +42,14 @@ enum Command {
         /// Override a case key, e.g. --set solver.dt=1e-4 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
-        /// Continue from the checkpoint in the output folder.
-        #[arg(long)]
+        /// Continue from the checkpoint in the output folder (a finished run stays as it is).
+        #[arg(long, conflicts_with = "overwrite")]
         resume: bool,
-        /// Stop at this simulated time (s); the run can be continued with --resume.
+        /// Replace the results of an earlier run in the output folder (else it is refused).
+        #[arg(long)]
+        overwrite: bool,
+        /// Stop at the end of the step that reaches this simulated time (s); continue the run
+        /// with --resume (it is then the same run as one never stopped).
         #[arg(long, value_name = "SECONDS")]
         until: Option<f64>,
         /// Worker threads [default: the case's solver.threads, or all cores].
@@ -176,7 +180,7 @@ fn thousands(n: usize) -> String {
     let s = n.to_string();
     let mut out = String::new();
     for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i) % 3 == 0 {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
             out.push(',');
         }
         out.push(c);
@@ -243,12 +247,12 @@ fn main() {
 fn real_main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { case, out, set, resume, until, threads, verbose, quiet } => {
+        Command::Run { case, out, set, resume, overwrite, until, threads, verbose, quiet } => {
             let case = Case::load(&case, &set)?;
             set_threads(threads.unwrap_or(case.spec.solver.threads))?;
             let stem = case.path.file_stem().and_then(|s| s.to_str()).unwrap_or("case").to_string();
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
-            let opts = RunOptions { out_dir: out.clone(), resume, verbose, until };
+            let opts = RunOptions { out_dir: out.clone(), resume, overwrite, verbose, until };
             let mut bar = Bar::new(quiet || verbose, case.spec.solver.end_time);
             let result = run(&case, &opts, &mut bar);
             bar.bar.finish_and_clear();

@@ -7,6 +7,8 @@ use crate::case::{Built, Case, RunControl, Scales, build, dimension};
 use crate::measure::column;
 use crate::measure::column::ColumnGeometry;
 use crate::measure::energy::{Energies, energies};
+use crate::output::atomic::write_atomic;
+use crate::output::folder::{self, Claim};
 use crate::output::vtu::{GridFields, write_grid, write_particles};
 use crate::output::{OutputIndex, OutputWriter, checkpoint};
 use crate::simulation::{Simulation, Status, StepObserver};
@@ -16,13 +18,15 @@ use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Continue from `out_dir/checkpoint.bin`.
     pub resume: bool,
+    /// Remove an earlier run's files from `out_dir` first (else such a folder is refused).
+    pub overwrite: bool,
     pub verbose: bool,
-    /// Stop (resumably) at the first snapshot at or after this simulated time.
+    /// Stop (resumably) at the end of the first step that reaches this simulated time.
     pub until: Option<f64>,
 }
 
@@ -295,107 +299,117 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         anyhow::ensure!(t.is_finite() && t > 0.0, "--until {t}: must be a positive time in seconds");
     }
     let mut run = Run::<D>::new(build::<D>(case)?);
+    if opts.until.is_some() && !run.control.checkpoint {
+        bail!("--until: {} turns checkpoints off (output.checkpoint = false), so the stopped run could not be resumed", case.file());
+    }
     run.sim.stepper.settings.verbose = opts.verbose;
+    let how = if opts.resume { Claim::Resume } else { Claim::Fresh { overwrite: opts.overwrite } };
+    let _lock = folder::claim(&opts.out_dir, how, &format!("running {}", case.file())).map_err(anyhow::Error::msg)?;
     let mut out = OutputWriter::create(&opts.out_dir).with_context(|| format!("creating {}", opts.out_dir.display()))?;
     let e0 = energies(&run.sim.model, &run.sim.particles, run.sim.stepper.settings.formulation == Formulation::Mixed);
     let ck_path = out.path("checkpoint.bin");
-    // Wall seconds of the earlier sessions of a resumed run: the reported wall time is cumulative.
-    let mut wall_before = 0.0;
+    let end = run.control.end_time;
+    let mut state = checkpoint::Progress { next_snapshot: 1, ..Default::default() };
 
     if opts.resume {
-        let (clock, particles) = checkpoint::read::<D>(&ck_path).map_err(anyhow::Error::msg)?;
-        if clock.fingerprint != case.fingerprint() {
+        let shown = ck_path.display();
+        let ck = checkpoint::read::<D>(&ck_path).map_err(anyhow::Error::msg)?;
+        if ck.fingerprint != case.fingerprint() {
             bail!(
-                "{}: the case (with its --set overrides) differs from the one that wrote {}; resume needs the same case",
-                case.file(),
-                ck_path.display()
+                "{}: the case (with its --set overrides) differs from the one that wrote {shown}; resume needs the same case",
+                case.file()
             );
         }
-        if particles.len() != run.sim.particles.len() {
-            bail!("{}: checkpoint holds {} points, the case {}", ck_path.display(), particles.len(), run.sim.particles.len());
+        if ck.particles.len() != run.sim.particles.len() {
+            bail!("{shown}: holds {} points, the case {}", ck.particles.len(), run.sim.particles.len());
         }
-        run.sim.particles = particles;
-        run.sim.time = clock.time;
-        run.sim.steps = clock.steps;
-        run.sim.dt = clock.dt;
-        run.sim.stats.newton_iterations = clock.newton_iterations;
-        run.sim.stats.step_cuts = clock.step_cuts;
-        run.sim.stats.times = clock.phase_seconds;
-        wall_before = clock.wall_seconds;
-        out.index = serde_json::from_str::<OutputIndex>(&clock.output_state).context("reading the checkpoint's output index")?;
+        ck.check(run.sim.model.materials.len(), case.spec.bodies.len()).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        run.sim.particles = ck.particles;
+        run.sim.restore(ck.sim).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        out.index = serde_json::from_str::<OutputIndex>(&ck.output_state).with_context(|| format!("{shown}: reading its output index"))?;
         out.truncate_after(run.sim.time);
+        state = ck.progress;
+        // A run that ended at its end time goes on when the case now ends later; one at rest is over.
+        state.finished = state.rest_time.is_some() || run.sim.time >= end * (1.0 - 1e-12);
+        if state.finished {
+            let why = match state.rest_time {
+                Some(t) => format!("came to rest at t = {t:.6e} s"),
+                None => format!("reached its end time t = {end:.6e} s"),
+            };
+            progress.message(&format!("{}: this run is finished ({why}); nothing to do", opts.out_dir.display()));
+            return Ok(summary(case, &run, &e0, state.wall_seconds, true, None, state.rest_time));
+        }
         progress.message(&format!("resuming at t = {:.6e} s (step {})", run.sim.time, run.sim.steps));
     } else {
-        std::fs::write(out.path("case.toml"), &case.resolved).context("writing case.toml")?;
+        write_atomic(&out.path("case.toml"), case.resolved.as_bytes()).context("writing case.toml")?;
     }
 
+    let wall_before = state.wall_seconds;
     let wall0 = Instant::now();
+    let wall = || wall_before + wall0.elapsed().as_secs_f64();
     let every = run.control.output_every;
-    let end = run.control.end_time;
     let info = RunInfo { end_time: end, dimensionless_rate: run.scales.map(|s| s.dimensionless_time(1.0)) };
     progress.start(&run.sim.status(), &info);
-    let mut since = (run.sim.steps, run.sim.stats.newton_iterations);
     if !opts.resume {
         snapshot(&mut out, &run.sim, run.control.vtu)?;
-        let r = row(&run, &e0, since, 0.0);
+        let r = row(&run, &e0, (0, 0), 0.0);
         out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
     }
-    let mut k = (run.sim.time / every + 1e-9).floor() as u64;
-    let stop = opts.until.unwrap_or(end).min(end);
-    let mut rest = None;
-    let mut quiet = 0;
-    loop {
-        if run.sim.time >= stop * (1.0 - 1e-12) {
-            break;
-        }
-        k += 1;
-        let target = (k as f64 * every).min(end);
-        let result = run.sim.advance_to(target, progress);
-        let wall = wall_before + wall0.elapsed().as_secs_f64();
-        if let Err(e) = result {
+    let halt = opts.until.unwrap_or(f64::INFINITY);
+    let close = |a: f64, b: f64, dt: f64| b - a <= 1e-9 * dt;
+    while !(run.sim.time >= end * (1.0 - 1e-12) || close(run.sim.time, halt, run.sim.dt)) {
+        let target = (state.next_snapshot as f64 * every).min(end);
+        if let Err(e) = run.sim.advance(target, halt, progress) {
             let msg = e.to_string();
             progress.message(&format!("stopping: {msg}"));
-            out.write_json("summary.json", &summary(case, &run, &e0, wall, false, Some(msg.clone()), None))?;
+            out.write_json("summary.json", &summary(case, &run, &e0, wall(), false, Some(msg.clone()), None))?;
             bail!("{}: {msg} (outputs up to t = {:.6e} s are in {})", case.file(), run.sim.time, opts.out_dir.display());
         }
-        snapshot(&mut out, &run.sim, run.control.vtu)?;
-        let r = row(&run, &e0, since, wall);
-        since = (run.sim.steps, run.sim.stats.newton_iterations);
-        out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
-        if run.control.checkpoint {
-            let clock = checkpoint::Clock {
-                fingerprint: case.fingerprint(),
-                time: run.sim.time,
-                steps: run.sim.steps,
-                dt: run.sim.dt,
-                newton_iterations: run.sim.stats.newton_iterations,
-                step_cuts: run.sim.stats.step_cuts,
-                wall_seconds: wall,
-                phase_seconds: run.sim.stats.times,
-                output_state: serde_json::to_string(&out.index)?,
-            };
-            checkpoint::write(&ck_path, &clock, &run.sim.particles).context("writing checkpoint.bin")?;
-        }
-        out.write_json("summary.json", &summary(case, &run, &e0, wall, false, None, None))?;
-        progress.snapshot(&run.sim.status());
-        if let Some(geo) = &run.column {
-            let e = energies(&run.sim.model, &run.sim.particles, run.sim.stepper.settings.formulation == Formulation::Mixed);
-            // The grid's kinetic energy: the motion the grid resolves (see step::g2p).
-            let kinetic = run.sim.stepper.grid_kinetic_energy();
-            quiet = if geo.quiet(&geo.measure(&run.sim.particles), kinetic, e0.gravitational - e.gravitational) { quiet + 1 } else { 0 };
-            if quiet >= 2 {
-                rest = Some(run.sim.time);
-                progress.message(&format!(
-                    "at rest at t = {:.6e} s (grid kinetic energy below {} of the released potential energy)",
-                    run.sim.time, geo.rest_fraction
-                ));
-                break;
+        let at_snapshot = run.sim.time >= target;
+        if at_snapshot {
+            snapshot(&mut out, &run.sim, run.control.vtu)?;
+            let r = row(&run, &e0, (state.row_steps, state.row_iterations), wall());
+            (state.row_steps, state.row_iterations) = (run.sim.steps, run.sim.stats.newton_iterations);
+            out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
+            state.next_snapshot += 1;
+            if let Some(geo) = &run.column {
+                let e = energies(&run.sim.model, &run.sim.particles, run.sim.stepper.settings.formulation == Formulation::Mixed);
+                // The grid's kinetic energy: the motion the grid resolves (see step::g2p).
+                let kinetic = run.sim.stepper.grid_kinetic_energy();
+                let quiet = geo.quiet(&geo.measure(&run.sim.particles), kinetic, e0.gravitational - e.gravitational);
+                state.quiet = if quiet { state.quiet + 1 } else { 0 };
+                if state.quiet >= 2 {
+                    state.rest_time = Some(run.sim.time);
+                    progress.message(&format!(
+                        "at rest at t = {:.6e} s (grid kinetic energy below {} of the released potential energy)",
+                        run.sim.time, geo.rest_fraction
+                    ));
+                }
             }
         }
+        state.finished = state.rest_time.is_some() || run.sim.time >= end * (1.0 - 1e-12);
+        state.wall_seconds = wall();
+        if run.control.checkpoint {
+            let ck = checkpoint::Checkpoint {
+                fingerprint: case.fingerprint(),
+                sim: run.sim.state(),
+                progress: state.clone(),
+                particles: run.sim.particles.clone(),
+                output_state: serde_json::to_string(&out.index)?,
+            };
+            checkpoint::write(&ck_path, &ck).context("writing checkpoint.bin")?;
+        }
+        out.write_json("summary.json", &summary(case, &run, &e0, wall(), state.finished, None, state.rest_time))?;
+        if at_snapshot {
+            progress.snapshot(&run.sim.status());
+        }
+        if state.rest_time.is_some() {
+            break;
+        }
     }
-    let finished = rest.is_some() || run.sim.time >= end * (1.0 - 1e-12);
-    let note = (!finished).then(|| format!("stopped at t = {:.6e} s as asked (--until); continue with --resume", run.sim.time));
-    let s = summary(case, &run, &e0, wall_before + wall0.elapsed().as_secs_f64(), finished, note, rest);
+    let note =
+        (!state.finished).then(|| format!("stopped at t = {:.6e} s as asked (--until {halt}); continue with --resume", run.sim.time));
+    let s = summary(case, &run, &e0, wall(), state.finished, note, state.rest_time);
     out.write_json("summary.json", &s)?;
     Ok(s)
 }

@@ -7,7 +7,7 @@
 
 use crate::model::Model;
 use crate::particles::Particles;
-use crate::step::{PhaseTimes, StepError, StepReport, StepSettings, Stepper};
+use crate::step::{PhaseTimes, StepError, StepReport, StepSettings, Stepper, StepperState};
 
 /// Cumulative statistics of a run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -47,6 +47,20 @@ pub struct Status {
     pub dt: f64,
 }
 
+/// Everything a simulation carries from one step to the next besides the model and the
+/// particles: the clock, the step-size control's memory, the statistics and the stepper's
+/// state. With the particles it is the whole state (a checkpoint).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SimulationState {
+    pub time: f64,
+    pub steps: u64,
+    pub dt: f64,
+    /// Successful steps since the last cut or growth of Δt.
+    pub good_steps: u64,
+    pub stats: RunStats,
+    pub stepper: StepperState,
+}
+
 /// A model and its particles advancing in time, in D dimensions.
 pub struct Simulation<const D: usize> {
     pub model: Model<D>,
@@ -84,14 +98,49 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    pub fn state(&self) -> SimulationState {
+        SimulationState {
+            time: self.time,
+            steps: self.steps,
+            dt: self.dt,
+            good_steps: self.good_steps as u64,
+            stats: self.stats,
+            stepper: self.stepper.state(),
+        }
+    }
+
+    /// Continue from `state` (the particles are restored by the caller).
+    pub fn restore(&mut self, state: SimulationState) -> Result<(), String> {
+        if !(state.time.is_finite() && state.time >= 0.0) {
+            return Err(format!("holds the time {}", state.time));
+        }
+        if !(state.dt.is_finite() && state.dt > 0.0 && state.dt <= self.control.dt) {
+            return Err(format!("holds the time step {} (the case asks for {})", state.dt, self.control.dt));
+        }
+        self.stepper.restore(&self.model, state.stepper)?;
+        self.time = state.time;
+        self.steps = state.steps;
+        self.dt = state.dt;
+        self.good_steps = state.good_steps as usize;
+        self.stats = state.stats;
+        Ok(())
+    }
+
     pub fn status(&self) -> Status {
         Status { time: self.time, steps: self.steps, dt: self.dt }
     }
 
     /// Advance exactly to `target` (steps are shortened to land on it).
     pub fn advance_to(&mut self, target: f64, obs: &mut dyn StepObserver) -> Result<(), RunError> {
+        self.advance(target, f64::INFINITY, obs)
+    }
+
+    /// Advance towards `target` as [`Simulation::advance_to`] does, but stop after the first
+    /// step that reaches `halt` (never shortened for it: the steps are those of the run that
+    /// does not halt, so a run continued from there is the same run).
+    pub fn advance(&mut self, target: f64, halt: f64, obs: &mut dyn StepObserver) -> Result<(), RunError> {
         let mut cuts = 0;
-        while target - self.time > 1e-9 * self.dt {
+        while target - self.time > 1e-9 * self.dt && halt - self.time > 1e-9 * self.dt {
             let remaining = target - self.time;
             let dt = step_size(remaining, self.dt);
             match self.stepper.step(&self.model, &mut self.particles, dt) {
@@ -126,7 +175,9 @@ impl<const D: usize> Simulation<D> {
                 }
             }
         }
-        self.time = self.time.max(target);
+        if target - self.time <= 1e-9 * self.dt {
+            self.time = self.time.max(target);
+        }
         Ok(())
     }
 }

@@ -17,7 +17,7 @@ fn collapse(case: &str, name: &str, overrides: &[&str]) -> (Summary, PathBuf) {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::load(Path::new(case), &o).unwrap();
     let dir = tmp(name);
-    let s = run(&case, &RunOptions { out_dir: dir.clone(), resume: false, verbose: false, until: None }, &mut ()).unwrap();
+    let s = run(&case, &RunOptions { out_dir: dir.clone(), ..Default::default() }, &mut ()).unwrap();
     (s, dir)
 }
 
@@ -90,7 +90,7 @@ fn a_wall_column_run_resumes_to_the_same_numbers() {
         .collect();
     let case = Case::load(Path::new("cases/column_collapse_wall.toml"), &o).unwrap();
     let (a, b) = (tmp("wall-whole"), tmp("wall-halves"));
-    let opts = |d: &PathBuf, resume, until| RunOptions { out_dir: d.clone(), resume, verbose: false, until };
+    let opts = |d: &PathBuf, resume, until| RunOptions { out_dir: d.clone(), resume, until, ..Default::default() };
     let whole = run(&case, &opts(&a, false, None), &mut ()).unwrap();
     run(&case, &opts(&b, false, Some(0.02)), &mut ()).unwrap();
     let resumed = run(&case, &opts(&b, true, None), &mut ()).unwrap();

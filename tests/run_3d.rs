@@ -54,7 +54,7 @@ fn a_3d_case_runs_to_paraview_output_on_hexahedra_and_tetrahedra() {
             let o = vec![format!("grid.element={element}"), format!("solver.formulation={formulation}")];
             let case = Case::from_str(CASE, Path::new("drop3d.toml"), &o).unwrap();
             let dir = tmp(&format!("{element}-{formulation}"));
-            let s = run(&case, &RunOptions { out_dir: dir.clone(), resume: false, verbose: false, until: None }, &mut ()).unwrap();
+            let s = run(&case, &RunOptions { out_dir: dir.clone(), ..Default::default() }, &mut ()).unwrap();
             assert!(s.finished, "{element} {formulation}: {:?}", s.error);
             // The block is 2 × 2 × 2 cells: 8 cells of 8 points (hexahedra) or 48 tetrahedra of 4.
             assert_eq!(s.particles, 8 * per_cell, "{element}");

@@ -42,7 +42,7 @@ fn case(overrides: &[&str]) -> Case {
 }
 
 fn opts(dir: &Path) -> RunOptions {
-    RunOptions { out_dir: dir.to_path_buf(), resume: false, verbose: false, until: None }
+    RunOptions { out_dir: dir.to_path_buf(), ..Default::default() }
 }
 
 #[test]
@@ -88,8 +88,8 @@ fn an_interrupted_run_resumes_to_the_same_numbers() {
     // Wall-clock totals are cumulative by construction (no test asserts on wall time: a loaded
     // machine reorders them); the counts must add up exactly.
     assert_eq!(second.newton_iterations, whole.newton_iterations);
-    let (_, pa) = checkpoint::read::<2>(&a.join("checkpoint.bin")).unwrap();
-    let (_, pb) = checkpoint::read(&b.join("checkpoint.bin")).unwrap();
+    let pa = checkpoint::read::<2>(&a.join("checkpoint.bin")).unwrap().particles;
+    let pb = checkpoint::read::<2>(&b.join("checkpoint.bin")).unwrap().particles;
     assert!(pa.x == pb.x && pa.v == pb.v && pa.stress == pb.stress, "resumed run differs");
     assert_eq!(
         std::fs::read_to_string(a.join("time_series.csv")).unwrap().lines().count(),

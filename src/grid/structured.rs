@@ -42,7 +42,7 @@ impl Diagonal {
         match self {
             Diagonal::Right => true,
             Diagonal::Left => false,
-            Diagonal::Alternate => (i + j) % 2 == 0,
+            Diagonal::Alternate => (i + j).is_multiple_of(2),
         }
     }
 

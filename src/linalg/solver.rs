@@ -99,6 +99,23 @@ pub trait LinearSolver: Send {
     /// Solve A x = b with the last factored matrix.
     fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError>;
     fn name(&self) -> &'static str;
+    /// What this solver carries from one step to the next that changes its answers, with
+    /// `generation` the pattern of the current equation system (a checkpoint keeps it).
+    fn state(&self, _generation: u64) -> SolverState {
+        SolverState::default()
+    }
+    /// Take up `state`, with `generation` the pattern that stands for the saved one.
+    fn restore(&mut self, _state: SolverState, _generation: u64) {}
+}
+
+/// A solver's memory across steps: [`Auto`]'s remaining direct factorisations, and whether
+/// [`Direct`] found the current pattern's matrix indefinite (it then goes straight to LU).
+/// Without it a resumed run could take another path through the same equations and differ in
+/// the last bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverState {
+    pub direct_left: u64,
+    pub not_positive_definite: bool,
 }
 
 pub fn make_solver(kind: LinearSolverKind) -> Box<dyn LinearSolver> {
@@ -227,6 +244,14 @@ impl LinearSolver for Direct {
 
     fn name(&self) -> &'static str {
         "direct"
+    }
+
+    fn state(&self, generation: u64) -> SolverState {
+        SolverState { direct_left: 0, not_positive_definite: self.not_spd == Some(generation) }
+    }
+
+    fn restore(&mut self, state: SolverState, generation: u64) {
+        self.not_spd = state.not_positive_definite.then_some(generation);
     }
 }
 
@@ -367,6 +392,15 @@ impl LinearSolver for Auto {
 
     fn name(&self) -> &'static str {
         "auto"
+    }
+
+    fn state(&self, generation: u64) -> SolverState {
+        SolverState { direct_left: self.direct_left as u64, ..self.direct.state(generation) }
+    }
+
+    fn restore(&mut self, state: SolverState, generation: u64) {
+        self.direct_left = state.direct_left as usize;
+        self.direct.restore(state, generation);
     }
 }
 

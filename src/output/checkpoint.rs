@@ -1,37 +1,77 @@
-//! Checkpoints for resuming a run: the full particle state, the clock and the output index, in
-//! a small little-endian binary format, written atomically.
+//! Checkpoints: the whole state of a run, so that `talus run --resume` continues the very run
+//! that was stopped — the same steps, the same Newton iterates, the same bytes in every file.
 //!
-//! Layout: magic `TALUSCK3`, dimension D (u64), case fingerprint (u64), time (f64), steps (u64),
-//! current Δt (f64), Newton iterations (u64), step cuts (u64), wall seconds so far (f64) and per
-//! phase (6 × f64: locate, p2g, equations, assemble, solve, g2p), particle count (u64), then per
-//! point its fields (D-vectors as D f64), then the output index as JSON (length-prefixed).
-//! Versions 1 and 2 (2D only, without the dimension) still resume.
+//! A run's state is the particles, the [`SimulationState`] (clock, step-size control, statistics,
+//! and the stepper's warm start, force scale, equation system and solver memory), the run
+//! driver's [`Progress`] (next snapshot, rest detection, whether the run finished) and the
+//! output index. Leaving any of it out makes a resumed run drift: without the rest-detection
+//! counter it came to rest 0.004 s later; without Newton's force scale or the mixed pressures'
+//! warm start the iterates differ in the last bits and the flow amplifies them.
+//!
+//! Layout (little endian): magic `TALUSCK4`, payload length (u64), CRC-32 of the payload (u64),
+//! then the payload: dimension D, case fingerprint, the simulation state, the progress, the
+//! particles (D-vectors as D f64, 3×3 tensors as 9 f64), the output index as JSON; every
+//! variable-length part is length-prefixed. A flipped byte fails the checksum; a time or Δt that
+//! is not finite, a material or body index out of range fail the checks of the reader
+//! ([`read`]) and of the run ([`Checkpoint::check`]). Checkpoints of earlier versions (1–3) held
+//! too little to resume exactly and are refused with a message saying so.
 
 use super::atomic::write_atomic;
 use crate::material::History;
 use crate::particles::Particles;
-use crate::step::PhaseTimes;
+use crate::simulation::{RunStats, SimulationState};
+use crate::step::{PhaseTimes, StepperState};
 use crate::tensor::Mat3;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK3";
+const MAGIC: &[u8; 8] = b"TALUSCK4";
 
-/// What a checkpoint restores besides the particles.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Clock {
-    pub fingerprint: u64,
-    pub time: f64,
-    pub steps: u64,
-    pub dt: f64,
-    pub newton_iterations: u64,
-    pub step_cuts: u64,
-    /// Wall-clock seconds spent so far, in all and per phase (a resumed run's totals add up).
+/// What the run driver keeps between snapshots.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Progress {
+    /// Index of the next snapshot (at `index × output.every`).
+    pub next_snapshot: u64,
+    /// Steps and Newton iterations at the last time-series row (its per-row counts).
+    pub row_steps: u64,
+    pub row_iterations: u64,
+    /// Consecutive quiet snapshots of the rest detector.
+    pub quiet: u64,
+    /// When the flow came to rest.
+    pub rest_time: Option<f64>,
+    /// Whether the run is over (at rest, or at its end time).
+    pub finished: bool,
+    /// Wall-clock seconds spent so far (a resumed run's totals add up).
     pub wall_seconds: f64,
-    pub phase_seconds: PhaseTimes,
-    /// Serialized output index (snapshots and time-series rows).
+}
+
+/// The whole state of a run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Checkpoint<const D: usize> {
+    /// Of the case that wrote it (see `Case::fingerprint`).
+    pub fingerprint: u64,
+    pub sim: SimulationState,
+    pub progress: Progress,
+    pub particles: Particles<D>,
+    /// The output index (snapshots and time-series rows), as JSON.
     pub output_state: String,
 }
 
+impl<const D: usize> Checkpoint<D> {
+    /// Whether this checkpoint can belong to a model with `materials` materials and `bodies`
+    /// bodies: the reason if not.
+    pub fn check(&self, materials: usize, bodies: usize) -> Result<(), String> {
+        let p = &self.particles;
+        if let Some(i) = p.material.iter().position(|&m| m as usize >= materials) {
+            return Err(format!("point {i} has material index {} but the case has {materials} materials", p.material[i]));
+        }
+        if let Some(i) = p.body.iter().position(|&b| b as usize >= bodies) {
+            return Err(format!("point {i} has body index {} but the case has {bodies} bodies", p.body[i]));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Default)]
 struct W(Vec<u8>);
 
 impl W {
@@ -44,14 +84,24 @@ impl W {
     fn m(&mut self, m: &Mat3) {
         m.iter().for_each(|&v| self.f(v));
     }
+    fn bytes(&mut self, b: &[u8]) {
+        self.u(b.len() as u64);
+        self.0.extend_from_slice(b);
+    }
+    fn times(&mut self, t: &PhaseTimes) {
+        for v in [t.locate, t.p2g, t.equations, t.assemble, t.solve, t.g2p] {
+            self.f(v);
+        }
+    }
 }
 
 struct R<'a>(&'a [u8], usize);
 
 impl R<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], String> {
-        let s = self.0.get(self.1..self.1 + n).ok_or("checkpoint is truncated")?;
-        self.1 += n;
+        let end = self.1.checked_add(n).filter(|&e| e <= self.0.len()).ok_or("is truncated")?;
+        let s = &self.0[self.1..end];
+        self.1 = end;
         Ok(s)
     }
     fn f(&mut self) -> Result<f64, String> {
@@ -60,6 +110,15 @@ impl R<'_> {
     fn u(&mut self) -> Result<u64, String> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
+    /// A count of items of `size` bytes each that must fit in what is left.
+    fn len(&mut self, size: usize) -> Result<usize, String> {
+        let n = self.u()?;
+        let left = (self.0.len() - self.1) as u64;
+        if n.saturating_mul(size as u64) > left {
+            return Err(format!("claims {n} entries but holds {left} bytes"));
+        }
+        Ok(n as usize)
+    }
     fn m(&mut self) -> Result<Mat3, String> {
         let mut a = [0.0; 9];
         for v in &mut a {
@@ -67,23 +126,82 @@ impl R<'_> {
         }
         Ok(Mat3::from_column_slice(&a))
     }
+    fn bytes(&mut self) -> Result<&[u8], String> {
+        let n = self.len(1)?;
+        self.take(n)
+    }
+    fn times(&mut self) -> Result<PhaseTimes, String> {
+        Ok(PhaseTimes { locate: self.f()?, p2g: self.f()?, equations: self.f()?, assemble: self.f()?, solve: self.f()?, g2p: self.f()? })
+    }
 }
 
-pub fn write<const D: usize>(path: &Path, clock: &Clock, p: &Particles<D>) -> std::io::Result<()> {
-    let mut w = W(Vec::with_capacity(p.len() * 400 + 1024));
-    w.0.extend_from_slice(MAGIC);
-    w.u(D as u64);
-    w.u(clock.fingerprint);
-    w.f(clock.time);
-    w.u(clock.steps);
-    w.f(clock.dt);
-    w.u(clock.newton_iterations);
-    w.u(clock.step_cuts);
-    w.f(clock.wall_seconds);
-    let t = &clock.phase_seconds;
-    for v in [t.locate, t.p2g, t.equations, t.assemble, t.solve, t.g2p] {
-        w.f(v);
-    }
+fn write_sim(w: &mut W, s: &SimulationState) {
+    w.f(s.time);
+    w.u(s.steps);
+    w.f(s.dt);
+    w.u(s.good_steps);
+    let st = &s.stats;
+    w.u(st.newton_iterations);
+    w.u(st.step_cuts);
+    w.u(st.max_unknowns as u64);
+    w.times(&st.times);
+    w.f(st.last_residual);
+    w.f(st.last_step);
+    let sp = &s.stepper;
+    w.f(sp.previous_internal);
+    w.u(sp.pressure.len() as u64);
+    sp.pressure.iter().for_each(|&v| w.f(v));
+    w.bytes(&sp.active_nodes.iter().map(|&a| a as u8).collect::<Vec<_>>());
+    w.u(sp.system_elements.len() as u64);
+    sp.system_elements.iter().for_each(|&e| w.u(e as u64));
+    w.u(sp.solver.direct_left);
+    w.u(sp.solver.not_positive_definite as u64);
+}
+
+fn read_sim(r: &mut R) -> Result<SimulationState, String> {
+    let (time, steps, dt, good_steps) = (r.f()?, r.u()?, r.f()?, r.u()?);
+    let stats = RunStats {
+        newton_iterations: r.u()?,
+        step_cuts: r.u()?,
+        max_unknowns: r.u()? as usize,
+        times: r.times()?,
+        last_residual: r.f()?,
+        last_step: r.f()?,
+    };
+    let previous_internal = r.f()?;
+    let n = r.len(8)?;
+    let pressure = (0..n).map(|_| r.f()).collect::<Result<Vec<_>, _>>()?;
+    let active_nodes = r.bytes()?.iter().map(|&b| b != 0).collect();
+    let n = r.len(8)?;
+    let system_elements = (0..n).map(|_| r.u().map(|e| e as u32)).collect::<Result<Vec<_>, _>>()?;
+    let solver = crate::linalg::SolverState { direct_left: r.u()?, not_positive_definite: r.u()? != 0 };
+    let stepper = StepperState { previous_internal, pressure, active_nodes, system_elements, solver };
+    Ok(SimulationState { time, steps, dt, good_steps, stats, stepper })
+}
+
+fn write_progress(w: &mut W, p: &Progress) {
+    w.u(p.next_snapshot);
+    w.u(p.row_steps);
+    w.u(p.row_iterations);
+    w.u(p.quiet);
+    w.f(p.rest_time.unwrap_or(f64::NAN));
+    w.u(p.finished as u64);
+    w.f(p.wall_seconds);
+}
+
+fn read_progress(r: &mut R) -> Result<Progress, String> {
+    Ok(Progress {
+        next_snapshot: r.u()?,
+        row_steps: r.u()?,
+        row_iterations: r.u()?,
+        quiet: r.u()?,
+        rest_time: Some(r.f()?).filter(|t| !t.is_nan()),
+        finished: r.u()? != 0,
+        wall_seconds: r.f()?,
+    })
+}
+
+fn write_particles<const D: usize>(w: &mut W, p: &Particles<D>) {
     w.u(p.len() as u64);
     for i in 0..p.len() {
         for v in [p.x[i], p.u[i], p.v[i], p.a[i]] {
@@ -98,49 +216,23 @@ pub fn write<const D: usize>(path: &Path, clock: &Clock, p: &Particles<D>) -> st
         w.f(p.mean_stress[i]);
         w.u(p.regime[i] as u64 | (p.material[i] as u64) << 8 | (p.body[i] as u64) << 24);
     }
-    w.u(clock.output_state.len() as u64);
-    w.0.extend_from_slice(clock.output_state.as_bytes());
-    write_atomic(path, &w.0)
 }
 
-pub fn read<const D: usize>(path: &Path) -> Result<(Clock, Particles<D>), String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut r = R(&bytes, 0);
-    let magic = r.take(8)?;
-    // Version 1 had no wall times: it still resumes, with the earlier sessions' times unknown (0).
-    // Versions 1 and 2 were 2D only.
-    let v1 = magic == b"TALUSCK1";
-    let v2 = magic == b"TALUSCK2";
-    if magic != MAGIC && !v1 && !v2 {
-        return Err(if magic.starts_with(b"TALUSCK") {
-            format!("{}: a checkpoint of another talus version; rerun without --resume", path.display())
-        } else {
-            format!("{}: not a talus checkpoint", path.display())
-        });
-    }
-    let dim = if v1 || v2 { 2 } else { r.u()? as usize };
-    if dim != D {
-        return Err(format!("{}: a {dim}D checkpoint, the case is {D}D", path.display()));
-    }
-    let fingerprint = r.u()?;
-    let time = r.f()?;
-    let steps = r.u()?;
-    let dt = r.f()?;
-    let newton_iterations = r.u()?;
-    let step_cuts = r.u()?;
-    let (wall_seconds, phase_seconds) = if v1 {
-        (0.0, PhaseTimes::default())
-    } else {
-        (r.f()?, PhaseTimes { locate: r.f()?, p2g: r.f()?, equations: r.f()?, assemble: r.f()?, solve: r.f()?, g2p: r.f()? })
-    };
-    let n = r.u()? as usize;
+/// Bytes per point in [`write_particles`].
+const POINT_BYTES: usize = 8 * (4 * 3 + 2 + 9 * 3 + 2 + 1);
+
+fn read_particles<const D: usize>(r: &mut R) -> Result<Particles<D>, String> {
+    let n = r.len(POINT_BYTES - 8 * 4 * (3 - D))?;
     let mut p = Particles::default();
-    for _ in 0..n {
+    for i in 0..n {
         let mut vs = [[0.0; D]; 4];
         for v in &mut vs {
             for c in v.iter_mut() {
                 *c = r.f()?;
             }
+        }
+        if !vs[0].iter().all(|c| c.is_finite()) {
+            return Err(format!("holds a position of point {i} that is not finite"));
         }
         p.x.push(vs[0]);
         p.u.push(vs[1]);
@@ -158,7 +250,130 @@ pub fn read<const D: usize>(path: &Path) -> Result<(Clock, Particles<D>), String
         p.material.push(((tag >> 8) & 0xffff) as u16);
         p.body.push(((tag >> 24) & 0xffff) as u16);
     }
+    Ok(p)
+}
+
+pub fn write<const D: usize>(path: &Path, ck: &Checkpoint<D>) -> std::io::Result<()> {
+    let mut w = W(Vec::with_capacity(ck.particles.len() * POINT_BYTES + 4096));
+    w.u(D as u64);
+    w.u(ck.fingerprint);
+    write_sim(&mut w, &ck.sim);
+    write_progress(&mut w, &ck.progress);
+    write_particles(&mut w, &ck.particles);
+    w.bytes(ck.output_state.as_bytes());
+    let mut file = Vec::with_capacity(w.0.len() + 24);
+    file.extend_from_slice(MAGIC);
+    file.extend_from_slice(&(w.0.len() as u64).to_le_bytes());
+    file.extend_from_slice(&(crc32fast::hash(&w.0) as u64).to_le_bytes());
+    file.extend_from_slice(&w.0);
+    write_atomic(path, &file)
+}
+
+/// Read a checkpoint; every error names `path`.
+pub fn read<const D: usize>(path: &Path) -> Result<Checkpoint<D>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
+    let mut r = R(bytes, 0);
+    let magic = r.take(8).map_err(|_| "not a talus checkpoint (too short)")?;
+    if magic != MAGIC {
+        return Err(if magic.starts_with(b"TALUSCK") {
+            "a checkpoint of an earlier talus version, which did not keep the whole state of the run; \
+             it cannot resume exactly: rerun without --resume"
+                .into()
+        } else {
+            "not a talus checkpoint".into()
+        });
+    }
     let len = r.u()? as usize;
-    let output_state = String::from_utf8(r.take(len)?.to_vec()).map_err(|_| "checkpoint output index is not UTF-8")?;
-    Ok((Clock { fingerprint, time, steps, dt, newton_iterations, step_cuts, wall_seconds, phase_seconds, output_state }, p))
+    let crc = r.u()?;
+    let payload = &bytes[r.1..];
+    if payload.len() != len {
+        return Err(format!("is truncated or padded: {} payload bytes, the header says {len}", payload.len()));
+    }
+    if crc32fast::hash(payload) as u64 != crc {
+        return Err("is corrupt (its checksum does not match)".into());
+    }
+    let mut r = R(payload, 0);
+    let dim = r.u()? as usize;
+    if dim != D {
+        return Err(format!("a {dim}D checkpoint, the case is {D}D"));
+    }
+    let fingerprint = r.u()?;
+    let sim = read_sim(&mut r)?;
+    if !(sim.time.is_finite() && sim.time >= 0.0) {
+        return Err(format!("holds the time {}", sim.time));
+    }
+    if !(sim.dt.is_finite() && sim.dt > 0.0) {
+        return Err(format!("holds the time step {}", sim.dt));
+    }
+    let progress = read_progress(&mut r)?;
+    let particles = read_particles(&mut r)?;
+    let output_state = String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "has an output index that is not UTF-8")?;
+    if r.1 != payload.len() {
+        return Err(format!("has {} bytes after its end", payload.len() - r.1));
+    }
+    Ok(Checkpoint { fingerprint, sim, progress, particles, output_state })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Checkpoint<3> {
+        let mut particles = Particles::<3>::default();
+        particles.push([0.1, 0.2, 0.3], 1e-3, 2000.0, [1.0, 0.0, -1.0], 0, 0);
+        particles.push([0.4, 0.5, 0.6], 2e-3, 2000.0, [0.0, 2.0, 0.0], 1, 0);
+        let mut sim = SimulationState { time: 0.25, steps: 17, dt: 5e-4, good_steps: 3, ..Default::default() };
+        sim.stats.last_residual = 1.5e-11;
+        sim.stepper.pressure = vec![0.0, -3.5, 2.25];
+        sim.stepper.active_nodes = vec![false, true, true];
+        sim.stepper.system_elements = vec![0, 4];
+        sim.stepper.solver.direct_left = 7;
+        let progress = Progress { next_snapshot: 9, quiet: 1, rest_time: None, ..Default::default() };
+        Checkpoint { fingerprint: 42, sim, progress, particles, output_state: "{}".into() }
+    }
+
+    fn bytes(ck: &Checkpoint<3>) -> Vec<u8> {
+        let dir = std::env::temp_dir().join(format!("talus-ck-{}-{:p}", std::process::id(), ck));
+        write(&dir, ck).unwrap();
+        let b = std::fs::read(&dir).unwrap();
+        std::fs::remove_file(&dir).ok();
+        b
+    }
+
+    #[test]
+    fn the_whole_state_survives_the_round_trip() {
+        let ck = sample();
+        assert_eq!(parse::<3>(&bytes(&ck)).unwrap(), ck);
+        assert!(parse::<2>(&bytes(&ck)).unwrap_err().contains("3D checkpoint"));
+    }
+
+    #[test]
+    fn every_flipped_byte_is_caught() {
+        let b = bytes(&sample());
+        for i in 0..b.len() {
+            let mut c = b.clone();
+            c[i] ^= 0x10;
+            assert!(parse::<3>(&c).is_err(), "byte {i} of {} flipped and accepted", b.len());
+        }
+        for n in [0, 7, 8, 30, b.len() - 1] {
+            assert!(parse::<3>(&b[..n]).is_err(), "truncated to {n} bytes and accepted");
+        }
+    }
+
+    #[test]
+    fn a_non_finite_clock_and_a_bad_index_are_refused() {
+        let mut ck = sample();
+        ck.sim.time = f64::NAN;
+        assert!(parse::<3>(&bytes(&ck)).unwrap_err().contains("time NaN"));
+        let mut ck = sample();
+        ck.sim.dt = f64::INFINITY;
+        assert!(parse::<3>(&bytes(&ck)).unwrap_err().contains("time step"));
+        let ck = sample();
+        assert!(ck.check(1, 1).unwrap_err().contains("material index 1"));
+        assert!(ck.check(2, 1).is_ok());
+    }
 }

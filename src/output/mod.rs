@@ -5,6 +5,7 @@
 
 pub mod atomic;
 pub mod checkpoint;
+pub mod folder;
 pub mod read;
 pub mod vtu;
 

@@ -31,13 +31,11 @@ pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
     let x = pts.chunks(3).map(|c| if three_d { [c[0], c[2]] } else { [c[0], c[1]] }).collect();
     let mut fields = BTreeMap::new();
     for a in p.data.point {
-        if let Attribute::DataArray(d) = a {
-            if let Some(v) = d.data.cast_into::<f64>() {
-                let n = pts.len() / 3;
-                if v.len() == n {
-                    fields.insert(d.name, v);
-                }
-            }
+        if let Attribute::DataArray(d) = a
+            && let Some(v) = d.data.cast_into::<f64>()
+            && v.len() == pts.len() / 3
+        {
+            fields.insert(d.name, v);
         }
     }
     Ok(Snapshot { time, x, three_d, fields })

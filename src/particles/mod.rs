@@ -10,7 +10,7 @@ pub mod generate;
 use crate::material::History;
 use crate::tensor::Mat3;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Particles<const D: usize> {
     pub x: Vec<[f64; D]>,
     pub u: Vec<[f64; D]>,

@@ -108,6 +108,40 @@ struct System {
     eq: Vec<Equation>,
 }
 
+impl System {
+    fn new<const D: usize>(mesh: &crate::grid::Mesh<D>, active: Vec<u32>, dofs: DofMap) -> Self {
+        let elements = active.iter().map(|&e| mesh.element(e as usize));
+        let (pattern, scatter) = Pattern::build(elements, mesh.kind.nodes(), &dofs);
+        let mut eq = vec![(0u32, 0u8); dofs.n_free];
+        for node in 0..mesh.n_nodes() {
+            for c in 0..dofs.ndn {
+                let g = dofs.get(node as u32, c);
+                if g != crate::linalg::NONE {
+                    eq[g as usize] = (node as u32, c as u8);
+                }
+            }
+        }
+        Self { active, dofs, pattern: Arc::new(pattern), scatter, eq }
+    }
+}
+
+/// What one step hands the next besides the particles: Newton's force scale, the mixed
+/// pressures it starts from, the element set of the last equation system (kept while it stays
+/// the same) and the linear solver's memory. A checkpoint stores it, so that a resumed run takes
+/// the same path through the same equations, bit for bit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepperState {
+    /// ‖f_int‖ of the last converged step.
+    pub previous_internal: f64,
+    /// Nodal π of the last converged step, and which nodes were active then (all mesh nodes;
+    /// empty before the first step).
+    pub pressure: Vec<f64>,
+    pub active_nodes: Vec<bool>,
+    /// Active elements of the last equation system (empty: none yet).
+    pub system_elements: Vec<u32>,
+    pub solver: crate::linalg::SolverState,
+}
+
 /// Advances particles in time; holds every buffer that lives from step to step.
 pub struct Stepper<const D: usize> {
     pub settings: StepSettings,
@@ -146,6 +180,46 @@ impl<const D: usize> Stepper<D> {
             pi_active: Vec::new(),
             previous_internal: 0.0,
         }
+    }
+
+    /// What the next step depends on besides the particles (see [`StepperState`]).
+    pub fn state(&self) -> StepperState {
+        let system = self.system.as_ref();
+        StepperState {
+            previous_internal: self.previous_internal,
+            pressure: self.pi.clone(),
+            active_nodes: self.pi_active.clone(),
+            system_elements: system.map(|s| s.active.clone()).unwrap_or_default(),
+            solver: system.map(|s| self.solver.state(s.pattern.generation)).unwrap_or_default(),
+        }
+    }
+
+    /// Continue from `state` (written by [`Stepper::state`] for this model). The last equation
+    /// system is rebuilt from its elements and the last step's active nodes, as the step itself
+    /// built it.
+    pub fn restore(&mut self, model: &Model<D>, state: StepperState) -> Result<(), String> {
+        let nn = model.mesh.n_nodes();
+        let ne = model.mesh.n_elements();
+        for (what, len) in [("pressures", state.pressure.len()), ("active nodes", state.active_nodes.len())] {
+            if len != 0 && len != nn {
+                return Err(format!("holds {len} {what} for a grid of {nn} nodes"));
+            }
+        }
+        if let Some(e) = state.system_elements.iter().find(|&&e| e as usize >= ne) {
+            return Err(format!("names element {e} of a grid of {ne}"));
+        }
+        self.previous_internal = state.previous_internal;
+        self.pi = state.pressure;
+        self.pi_active = state.active_nodes;
+        self.system = None;
+        if !state.system_elements.is_empty() && self.pi_active.len() == nn {
+            let ndn = if self.settings.formulation == Formulation::Mixed { D + 1 } else { D };
+            let dofs = DofMap::new(ndn, &self.pi_active, &model.fixed);
+            let system = System::new(&model.mesh, state.system_elements, dofs);
+            self.solver.restore(state.solver, system.pattern.generation);
+            self.system = Some(system);
+        }
+        Ok(())
     }
 
     /// The nodal fields of the last step (for output).
@@ -192,18 +266,7 @@ impl<const D: usize> Stepper<D> {
         let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
         let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
-            let elements = self.located.active.iter().map(|&e| mesh.element(e as usize));
-            let (pattern, scatter) = Pattern::build(elements, mesh.kind.nodes(), &dofs);
-            let mut eq = vec![(0u32, 0u8); dofs.n_free];
-            for node in 0..mesh.n_nodes() {
-                for c in 0..ndn {
-                    let g = dofs.get(node as u32, c);
-                    if g != crate::linalg::NONE {
-                        eq[g as usize] = (node as u32, c as u8);
-                    }
-                }
-            }
-            self.system = Some(System { active: self.located.active.clone(), dofs, pattern: Arc::new(pattern), scatter, eq });
+            self.system = Some(System::new(mesh, self.located.active.clone(), dofs));
         }
         let system = self.system.as_ref().unwrap();
         times.equations = t.elapsed().as_secs_f64();

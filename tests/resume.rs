@@ -1,0 +1,221 @@
+//! A resumed run is the same run: stopped with `--until` anywhere and continued with
+//! `--resume`, every snapshot byte, every time-series value (but the wall clock) and the
+//! summary's counts equal those of the run never stopped — for both formulations, with stops
+//! right after a step cut (Δt halved, the growth counter running), exactly on a snapshot, and
+//! inside the rest detector's window (one quiet snapshot seen). A finished run resumed changes
+//! nothing. And the run owns its folder: a second run into it is refused, as are old results.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use talus::case::Case;
+use talus::run::{Progress, RunOptions, run};
+use talus::simulation::{Status, StepObserver};
+use talus::step::StepError;
+
+/// A small sand column on 0.02 m triangles, run to rest at Δt = 4e-3 s with at most four Newton
+/// iterations per step: both formulations cut the step tens of times on the way (about 2 s).
+const CASE: &str = r#"
+title = "small column"
+[grid]
+min = [-0.3, 0.0]
+max = [0.3, 0.12]
+cell_size = 0.02
+element = "triangle"
+diagonal = "alternate"
+[boundary]
+bottom = "fixed"
+left = "slip"
+right = "slip"
+[materials.sand]
+model = "drucker_prager"
+density = 2200.0
+youngs_modulus = 200e3
+poisson_ratio = 0.29
+friction_coefficient = 0.633
+[[bodies]]
+shape = "rectangle"
+material = "sand"
+min = [-0.06, 0.0]
+max = [0.06, 0.1]
+points_per_cell = 3
+[solver]
+dt = 4e-3
+max_iterations = 4
+end_time = 1.0
+[output]
+every = 0.01
+[scales]
+length = 0.06
+height = 0.1
+[column]
+left_edge = -0.06
+right_edge = 0.06
+rest_fraction = 1e-3
+"#;
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("talus-resume-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn case(formulation: &str) -> Case {
+    Case::from_str(CASE, Path::new("column.toml"), &[format!("solver.formulation={formulation}")]).unwrap()
+}
+
+fn opts(dir: &Path, resume: bool, until: Option<f64>) -> RunOptions {
+    RunOptions { out_dir: dir.to_path_buf(), resume, until, ..Default::default() }
+}
+
+/// Records when steps were cut.
+#[derive(Default)]
+struct Cuts(Vec<f64>);
+
+impl StepObserver for Cuts {
+    fn step_cut(&mut self, at: &Status, _dt: f64, _e: &StepError) {
+        self.0.push(at.time);
+    }
+}
+impl Progress for Cuts {}
+
+/// Every file of a run folder by name (the lock aside).
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.file_name() != ".talus.lock")
+        .map(|e| (e.file_name().into_string().unwrap(), std::fs::read(e.path()).unwrap()))
+        .collect()
+}
+
+/// The time series without its wall-clock column.
+fn series(bytes: &[u8]) -> Vec<Vec<String>> {
+    let text = String::from_utf8(bytes.to_vec()).unwrap();
+    let rows: Vec<Vec<String>> = text.lines().map(|l| l.split(',').map(String::from).collect()).collect();
+    let wall = rows[0].iter().position(|c| c == "wall_time").unwrap();
+    rows.into_iter()
+        .map(|mut r| {
+            r.remove(wall);
+            r
+        })
+        .collect()
+}
+
+/// The summary without wall-clock figures.
+fn summary(bytes: &[u8]) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+    for k in ["wall_seconds", "phase_seconds", "threads"] {
+        v.as_object_mut().unwrap().remove(k);
+    }
+    v
+}
+
+fn same_run(whole: &Path, pieces: &Path, what: &str) {
+    let (a, b) = (files(whole), files(pieces));
+    assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "{what}: other files");
+    for (name, bytes) in &a {
+        match name.as_str() {
+            "time_series.csv" => {
+                let (sa, sb) = (series(bytes), series(&b[name]));
+                assert_eq!((sa.len(), &sa[0]), (sb.len(), &sb[0]), "{what}: time series rows or columns");
+                for (k, (ra, rb)) in sa.iter().zip(&sb).enumerate() {
+                    if let Some(c) = (0..ra.len()).find(|&c| ra[c] != rb[c]) {
+                        panic!("{what}: time series row {k}, {}: {} ≠ {}", sa[0][c], ra[c], rb[c]);
+                    }
+                }
+            }
+            "summary.json" => assert_eq!(summary(bytes), summary(&b[name]), "{what}: summary"),
+            // Holds wall-clock seconds; its particles are in the last snapshot.
+            "checkpoint.bin" => {}
+            _ => assert!(*bytes == b[name], "{what}: {name} differs"),
+        }
+    }
+}
+
+fn resume_matrix(formulation: &str) {
+    let whole = tmp(&format!("{formulation}-whole"));
+    let mut cuts = Cuts::default();
+    let s = run(&case(formulation), &opts(&whole, false, None), &mut cuts).unwrap();
+    let rest = s.column.as_ref().unwrap().rest_time.expect("the column comes to rest");
+    assert!(s.finished && s.step_cuts >= 10, "{formulation}: {} cuts", s.step_cuts);
+    // Stops: just after a cut in the middle of the run (the halved step ends past it), on a
+    // snapshot, and between the first quiet snapshot and the rest it confirms.
+    let cut = cuts.0[cuts.0.len() / 2];
+    let mut stops = [cut + 1e-6, 0.1, rest - 0.005];
+    stops.sort_by(f64::total_cmp);
+    let pieces = tmp(&format!("{formulation}-pieces"));
+    for (k, &t) in stops.iter().enumerate() {
+        let part = run(&case(formulation), &opts(&pieces, k > 0, Some(t)), &mut ()).unwrap();
+        let at = part.simulated_time;
+        assert!(!part.finished && at >= t - 1e-12 && at < t + 4e-3, "{formulation}: stop at {t}: {at}, {:?}", part.error);
+    }
+    let last = run(&case(formulation), &opts(&pieces, true, None), &mut ()).unwrap();
+    assert_eq!((last.steps, last.newton_iterations, last.step_cuts), (s.steps, s.newton_iterations, s.step_cuts), "{formulation}");
+    same_run(&whole, &pieces, &format!("{formulation}, stopped at {stops:?}"));
+
+    // Resuming a finished run says so and changes nothing.
+    let before = files(&pieces);
+    let again = run(&case(formulation), &opts(&pieces, true, None), &mut ()).unwrap();
+    assert!(again.finished && again.steps == s.steps);
+    assert!(files(&pieces) == before, "{formulation}: resuming a finished run changed its folder");
+    std::fs::remove_dir_all(&whole).ok();
+    std::fs::remove_dir_all(&pieces).ok();
+}
+
+#[test]
+fn an_irreducible_run_stopped_three_times_is_the_same_run() {
+    resume_matrix("irreducible");
+}
+
+#[test]
+fn a_mixed_run_stopped_three_times_is_the_same_run() {
+    resume_matrix("mixed");
+}
+
+#[test]
+fn a_folder_with_results_is_refused_unless_overwritten() {
+    let dir = tmp("owned");
+    let short = |over: &[&str]| {
+        let mut o = vec!["solver.end_time=0.02".to_string()];
+        o.extend(over.iter().map(|s| s.to_string()));
+        Case::from_str(CASE, Path::new("column.toml"), &o).unwrap()
+    };
+    run(&short(&[]), &opts(&dir, false, None), &mut ()).unwrap();
+    let e = run(&short(&["solver.formulation=mixed"]), &opts(&dir, false, None), &mut ()).unwrap_err().to_string();
+    assert!(e.contains("earlier run") && e.contains(&dir.display().to_string()), "{e}");
+    // Overwriting removes every file of the old run: none of its three snapshots survives.
+    std::fs::write(dir.join("particles_00007.vtu"), "stale").unwrap();
+    let s = run(
+        &short(&["solver.formulation=mixed", "solver.end_time=0.01"]),
+        &RunOptions { overwrite: true, ..opts(&dir, false, None) },
+        &mut (),
+    )
+    .unwrap();
+    assert_eq!(s.formulation, "mixed");
+    let names: Vec<String> = files(&dir).into_keys().filter(|n| n.starts_with("particles_")).collect();
+    assert_eq!(names, ["particles_00000.vtu", "particles_00001.vtu"]);
+    assert!(std::fs::read_to_string(dir.join("case.toml")).unwrap().contains("mixed"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_damaged_checkpoint_is_refused_naming_it() {
+    let dir = tmp("damaged");
+    let c = case("irreducible");
+    run(&c, &opts(&dir, false, Some(0.02)), &mut ()).unwrap();
+    let path = dir.join("checkpoint.bin");
+    let good = std::fs::read(&path).unwrap();
+    for at in [20, good.len() / 2, good.len() - 3] {
+        let mut bad = good.clone();
+        bad[at] ^= 0x01;
+        std::fs::write(&path, &bad).unwrap();
+        let e = run(&c, &opts(&dir, true, None), &mut ()).unwrap_err().to_string();
+        assert!(e.contains("checkpoint.bin") && (e.contains("corrupt") || e.contains("truncated")), "byte {at}: {e}");
+    }
+    std::fs::write(&path, &good[..good.len() - 100]).unwrap();
+    let e = run(&c, &opts(&dir, true, None), &mut ()).unwrap_err().to_string();
+    assert!(e.contains("checkpoint.bin") && e.contains("truncated"), "{e}");
+    std::fs::write(&path, &good).unwrap();
+    assert!(run(&c, &opts(&dir, true, None), &mut ()).unwrap().finished);
+    std::fs::remove_dir_all(&dir).ok();
+}
