@@ -219,7 +219,7 @@ fn print_summary(s: &Summary, out: &Path) {
         "  energy     kinetic {:.4e}, stored {:.4e}, potential change {:.4e} J{per}",
         s.energy.kinetic, s.energy.strain, s.energy.potential
     );
-    println!("  output     {}/ (particles.pvd, grid.pvd, time_series.csv, summary.json)", out.display());
+    println!("  output     {}/ (particles.pvd, grid.vtu, time_series.csv, summary.json)", out.display());
 }
 
 fn set_threads(n: usize) -> anyhow::Result<()> {

@@ -9,7 +9,7 @@ use crate::measure::column::ColumnGeometry;
 use crate::measure::energy::{Energies, energies};
 use crate::output::atomic::write_atomic;
 use crate::output::folder::{self, Claim};
-use crate::output::vtu::{GridFields, write_grid, write_particles};
+use crate::output::vtu::{GridFields, SnapshotFormat, write_grid, write_particles};
 use crate::output::{OutputIndex, OutputWriter, checkpoint};
 use crate::simulation::{Simulation, Status, StepObserver};
 use crate::step::Formulation;
@@ -50,6 +50,7 @@ pub trait Progress: StepObserver {
 struct Run<const D: usize> {
     sim: Simulation<D>,
     control: RunControl,
+    snapshots: SnapshotFormat,
     scales: Option<Scales>,
     column: Option<ColumnGeometry>,
 }
@@ -57,7 +58,7 @@ struct Run<const D: usize> {
 impl<const D: usize> Run<D> {
     fn new(b: Built<D>) -> Self {
         let sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
-        Self { sim, control: b.control, scales: b.scales, column: b.column }
+        Self { sim, control: b.control, snapshots: b.snapshots, scales: b.scales, column: b.column }
     }
 
     fn dimensionless_time(&self) -> Option<f64> {
@@ -265,24 +266,27 @@ fn summary<const D: usize>(
     }
 }
 
-fn snapshot<const D: usize>(out: &mut OutputWriter, sim: &Simulation<D>, vtu: bool) -> anyhow::Result<()> {
-    if !vtu {
+fn snapshot<const D: usize>(out: &mut OutputWriter, run: &Run<D>) -> anyhow::Result<()> {
+    if !run.control.vtu {
         return Ok(());
     }
+    let (sim, format) = (&run.sim, &run.snapshots);
     let k = out.index.particles.len();
     let pname = format!("particles_{k:05}.vtu");
-    write_particles(&out.path(&pname), &sim.particles).with_context(|| format!("writing {pname}"))?;
+    write_particles(&out.path(&pname), &sim.particles, sim.time, format).with_context(|| format!("writing {pname}"))?;
     out.add_particles(sim.time, pname)?;
-    let gname = format!("grid_{k:05}.vtu");
     let nodal = sim.stepper.nodal();
-    let fields = (!nodal.mass.is_empty()).then(|| GridFields {
-        mass: &nodal.mass,
-        velocity: &nodal.v,
-        active: &nodal.active,
-        pressure: (sim.stepper.settings.formulation == Formulation::Mixed).then(|| sim.stepper.nodal_pressure()),
-    });
-    write_grid(&out.path(&gname), &sim.model, fields).with_context(|| format!("writing {gname}"))?;
-    out.add_grid(sim.time, gname)?;
+    if !format.grid_fields.is_empty() && !nodal.mass.is_empty() {
+        let gname = format!("grid_{k:05}.vtu");
+        let fields = GridFields {
+            mass: &nodal.mass,
+            velocity: &nodal.v,
+            active: &nodal.active,
+            pressure: (sim.stepper.settings.formulation == Formulation::Mixed).then(|| sim.stepper.nodal_pressure()),
+        };
+        write_grid(&out.path(&gname), &sim.model, Some((sim.time, fields)), format).with_context(|| format!("writing {gname}"))?;
+        out.add_grid(sim.time, gname)?;
+    }
     Ok(())
 }
 
@@ -342,6 +346,9 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         progress.message(&format!("resuming at t = {:.6e} s (step {})", run.sim.time, run.sim.steps));
     } else {
         write_atomic(&out.path("case.toml"), case.resolved.as_bytes()).context("writing case.toml")?;
+        if run.control.vtu {
+            write_grid(&out.path("grid.vtu"), &run.sim.model, None, &run.snapshots).context("writing grid.vtu")?;
+        }
     }
 
     let wall_before = state.wall_seconds;
@@ -351,7 +358,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
     let info = RunInfo { end_time: end, dimensionless_rate: run.scales.map(|s| s.dimensionless_time(1.0)) };
     progress.start(&run.sim.status(), &info);
     if !opts.resume {
-        snapshot(&mut out, &run.sim, run.control.vtu)?;
+        snapshot(&mut out, &run)?;
         let r = row(&run, &e0, (0, 0), 0.0);
         out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
     }
@@ -367,7 +374,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         }
         let at_snapshot = run.sim.time >= target;
         if at_snapshot {
-            snapshot(&mut out, &run.sim, run.control.vtu)?;
+            snapshot(&mut out, &run)?;
             let r = row(&run, &e0, (state.row_steps, state.row_iterations), wall());
             (state.row_steps, state.row_iterations) = (run.sim.steps, run.sim.stats.newton_iterations);
             out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;

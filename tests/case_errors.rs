@@ -110,3 +110,39 @@ fn column_keys_are_checked_against_the_grid() {
     expect(&with(col, "column.right_edge=inf"), &["column.right_edge", "inside the grid"]);
     expect(&with(col, "column.axis=[0.0,0.0]"), &["column.axis", "3D grid"]);
 }
+
+#[test]
+fn output_fields_name_what_is_wrong() {
+    expect(&["output.particle_fields=[\"velocty\"]"], &["output.particle_fields", "velocty", "velocity"]);
+    expect(&["output.particle_fields=[\"J\",\"mass\",\"J\"]"], &["output.particle_fields", "\"J\"", "twice"]);
+    expect(&["output.grid_fields=[\"pressure\",\"stress\"]"], &["output.grid_fields", "stress"]);
+    expect(&["output.precision=\"half\""], &["output.precision", "half", "single"]);
+}
+
+#[test]
+fn every_float_key_refuses_nan_and_infinity() {
+    // Where an issue is silent a user expects any input to give a result or a clear error; a
+    // non-finite number never gives a result.
+    let keys = [
+        "materials.sand.density",
+        "materials.sand.youngs_modulus",
+        "materials.sand.poisson_ratio",
+        "materials.sand.friction_coefficient",
+        "materials.sand.cohesion",
+        "grid.cell_size",
+        "solver.dt",
+        "solver.end_time",
+        "solver.rel_tol",
+        "solver.abs_tol",
+        "solver.stabilization",
+        "solver.pic_fraction",
+        "output.every",
+    ];
+    for key in keys {
+        for v in ["nan", "inf", "-inf"] {
+            let set = format!("{key}={v}");
+            let e = error(&[&set]);
+            assert!(e.contains(key.rsplit('.').next().unwrap()), "{set}: {e}");
+        }
+    }
+}

@@ -98,6 +98,8 @@ fn a_wall_column_run_resumes_to_the_same_numbers() {
     let (sa, sb) = (read_series(&a.join("time_series.csv")).unwrap(), read_series(&b.join("time_series.csv")).unwrap());
     assert_eq!(sa.column("front_right").unwrap(), sb.column("front_right").unwrap());
     assert!(sb.column("front_left").unwrap().iter().all(|v| v.is_nan()));
+    // Undefined values are empty fields in the file, never the text "NaN".
+    assert!(!std::fs::read_to_string(b.join("time_series.csv")).unwrap().contains("NaN"));
     std::fs::remove_dir_all(&a).ok();
     std::fs::remove_dir_all(&b).ok();
 }

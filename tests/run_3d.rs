@@ -60,7 +60,7 @@ fn a_3d_case_runs_to_paraview_output_on_hexahedra_and_tetrahedra() {
             assert_eq!(s.particles, 8 * per_cell, "{element}");
             // Mass ρ V = 1000 × 0.001 kg, exact to round-off (3D: kg, not kg/m).
             assert!((s.mass - 1.0).abs() < 1e-12, "mass {}", s.mass);
-            let grid = piece(&dir.join("grid_00000.vtu"));
+            let grid = piece(&dir.join("grid.vtu"));
             let VertexNumbers::XML { connectivity, offsets } = &grid.cells.cell_verts else { panic!("not XML cells") };
             let cells = 6 * 4 * 8 * if cell == CellType::Tetra { 6 } else { 1 };
             assert_eq!(grid.cells.types.len(), cells);

@@ -60,8 +60,9 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
         for f in ["displacement", "velocity", "stress", "pressure", "plastic_strain", "J"] {
             assert!(names.contains(&f), "{f} missing from {names:?}");
         }
-        assert!(dir.join(format!("grid_{k:05}.vtu")).exists());
     }
+    // The grid does not change: written once, no grid snapshots unless the case asks for them.
+    assert!(dir.join("grid.vtu").exists() && !dir.join("grid_00001.vtu").exists() && !dir.join("grid.pvd").exists());
     let pvd = std::fs::read_to_string(dir.join("particles.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 5);
     let csv = std::fs::read_to_string(dir.join("time_series.csv")).unwrap();

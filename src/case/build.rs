@@ -11,6 +11,7 @@ use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, NeoHookean};
 use crate::measure::column::ColumnGeometry;
 use crate::model::Model;
+use crate::output::vtu::{ParticleField, SnapshotFormat};
 use crate::particles::Particles;
 use crate::particles::generate::{BodyShape, seed_points};
 use crate::simulation::StepControl;
@@ -58,6 +59,7 @@ pub struct Built<const D: usize> {
     pub scales: Option<Scales>,
     pub column: Option<ColumnGeometry>,
     pub body_names: Vec<String>,
+    pub snapshots: SnapshotFormat,
 }
 
 struct Checker<'a> {
@@ -348,6 +350,13 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         checkpoint: s.output.checkpoint,
         threads: sv.threads,
     };
+    let particle_fields = s.output.particle_fields.clone().unwrap_or_else(|| ParticleField::ALL.to_vec());
+    for (key, names) in [("output.particle_fields", spelt(&particle_fields)), ("output.grid_fields", spelt(&s.output.grid_fields))] {
+        if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
+            c.require(false, key, &names[k], "names a field twice")?;
+        }
+    }
+    let snapshots = SnapshotFormat { precision: s.output.precision, particle_fields, grid_fields: s.output.grid_fields.clone() };
     let scales = match &s.scales {
         Some(sc) => {
             c.positive("scales.length", sc.length)?;
@@ -423,7 +432,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     if let Some(col) = column.as_mut() {
         col.track_corners(&particles);
     }
-    Ok(Built { model, particles, settings, control, scales, column, body_names })
+    Ok(Built { model, particles, settings, control, scales, column, body_names, snapshots })
+}
+
+/// Names as the case file spells them.
+fn spelt<T: serde::Serialize>(v: &[T]) -> Vec<String> {
+    v.iter().map(|f| serde_json::to_value(f).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()).collect()
 }
 
 /// Build the case in its own dimension, to validate it; returns its number of material points.

@@ -5,6 +5,7 @@
 use crate::grid::Diagonal;
 use crate::linalg::LinearSolverKind;
 use crate::model::SideCondition;
+use crate::output::vtu::{GridField, ParticleField, Precision};
 use crate::step::{Formulation, PppIntegration, StepSettings};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -303,11 +304,20 @@ pub struct OutputSpec {
     /// Write a checkpoint at every snapshot (for `--resume`).
     #[serde(default = "yes")]
     pub checkpoint: bool,
+    /// Floating-point values in the VTU files: "single" (Float32) or "double".
+    #[serde(default)]
+    pub precision: Precision,
+    /// Particle fields of the snapshots; default: all.
+    #[serde(default)]
+    pub particle_fields: Option<Vec<ParticleField>>,
+    /// Nodal fields of grid snapshots; default none (the grid is written once).
+    #[serde(default)]
+    pub grid_fields: Vec<GridField>,
 }
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { every: None, vtu: true, checkpoint: true }
+        Self { every: None, vtu: true, checkpoint: true, precision: Precision::default(), particle_fields: None, grid_fields: Vec::new() }
     }
 }
 

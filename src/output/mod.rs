@@ -1,5 +1,6 @@
 //! Everything written to a run's output folder, always atomically (see [`atomic`]):
-//! - `particles_NNNNN.vtu` + `particles.pvd`, `grid_NNNNN.vtu` + `grid.pvd` (ParaView),
+//! - `particles_NNNNN.vtu` + `particles.pvd`, `grid.vtu` (the mesh, once) and, when a case asks
+//!   for nodal fields, `grid_NNNNN.vtu` + `grid.pvd` (ParaView; see [`vtu`]),
 //! - `time_series.csv` (one row per snapshot), `summary.json`, `case.toml` (the case as run),
 //! - `checkpoint.bin` (resume with `talus run --resume`).
 
@@ -65,7 +66,9 @@ impl OutputWriter {
         vtu::write_pvd(&self.path("grid.pvd"), &self.index.grid)
     }
 
-    /// Append a row to the time series and rewrite `time_series.csv`.
+    /// Append a row to the time series and rewrite `time_series.csv`. A value undefined for the
+    /// run (NaN: the left front of a column against a wall, the front of a body narrower than a
+    /// cell) is an empty field, which spreadsheets and pandas read as missing.
     pub fn add_row(&mut self, columns: &[&str], row: Vec<f64>) -> std::io::Result<()> {
         if self.index.columns.is_empty() {
             self.index.columns = columns.iter().map(|s| s.to_string()).collect();
@@ -74,7 +77,7 @@ impl OutputWriter {
         let mut s = self.index.columns.join(",");
         s.push('\n');
         for r in &self.index.rows {
-            let cells: Vec<String> = r.iter().map(|v| format!("{v:.10e}")).collect();
+            let cells: Vec<String> = r.iter().map(|v| if v.is_nan() { String::new() } else { format!("{v:.10e}") }).collect();
             s.push_str(&cells.join(","));
             s.push('\n');
         }

@@ -80,7 +80,10 @@ pub fn read_series(path: &Path) -> Result<Series, String> {
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
             l.split(',')
-                .map(|v| v.parse::<f64>().map_err(|_| format!("{}: bad number {v:?}", path.display())))
+                // An empty field is a value undefined for the run (see OutputWriter::add_row).
+                .map(|v| {
+                    if v.is_empty() { Ok(f64::NAN) } else { v.parse::<f64>().map_err(|_| format!("{}: bad number {v:?}", path.display())) }
+                })
                 .collect::<Result<Vec<_>, _>>()
         })
         .collect::<Result<Vec<_>, _>>()?;
