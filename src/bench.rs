@@ -78,8 +78,13 @@ unsafe impl GlobalAlloc for CountingAllocator {
     }
 }
 
+/// Highest heap bytes in use since the last [`reset_peak`].
+pub fn peak() -> usize {
+    PEAK.load(Ordering::Relaxed)
+}
+
 /// Heap bytes in use now; the peak is reset to it (None unless the binary counts).
-fn reset_peak() -> Option<usize> {
+pub fn reset_peak() -> Option<usize> {
     let now = IN_USE.load(Ordering::Relaxed);
     PEAK.store(now, Ordering::Relaxed);
     COUNTING.load(Ordering::Relaxed).then_some(now)

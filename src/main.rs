@@ -293,29 +293,79 @@ fn real_main() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `talus check`: build the case and say what it would run.
+/// `talus check`: build the case and say what it would run, in words.
 fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
+    use talus::case::footprint;
+    use talus::step::{Formulation, TimeScheme};
     let b = build::<D>(case)?;
     let m = &b.model.mesh;
     let mass_unit = if D == 2 { "kg/m" } else { "kg" };
-    println!("{}: ok ({D}D)", case.file());
-    println!("  grid       {} nodes, {} {} elements", thousands(m.n_nodes()), thousands(m.n_elements()), m.kind.name());
-    let bodies = b.body_names.len();
+    println!("{}: ok ({})", case.file(), if D == 2 { "2D, plane strain" } else { "3D" });
     println!(
-        "  points     {} in {bodies} bod{}, mass {:.6e} {mass_unit}",
+        "  grid       {} nodes, {} {} elements of {} m",
+        thousands(m.n_nodes()),
+        thousands(m.n_elements()),
+        m.kind.name(),
+        case.spec.grid.cell_size
+    );
+    let bd = &case.spec.boundary;
+    let word = |c: talus::model::SideCondition| serde_json::to_value(c).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+    let mut sides = vec![("left", bd.left), ("right", bd.right), ("bottom", bd.bottom), ("top", bd.top)];
+    if D == 3 {
+        sides.push(("front", bd.front.unwrap_or_default()));
+        sides.push(("back", bd.back.unwrap_or_default()));
+    }
+    println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", word(*c))).collect::<Vec<_>>().join(", "));
+    println!("  gravity    ({}) m/s²", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
+    let bodies = &case.spec.bodies;
+    let per_body: Vec<String> = b
+        .body_names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let n = b.particles.body.iter().filter(|&&k| k as usize == i).count();
+            let ppc = bodies[i].points_per_cell().map(|p| format!(", {p} per element")).unwrap_or_default();
+            format!("{name}: {}{ppc}", thousands(n))
+        })
+        .collect();
+    println!(
+        "  points     {} in {} ({}), mass {:.6e} {mass_unit}",
         thousands(b.particles.len()),
-        if bodies == 1 { "y" } else { "ies" },
+        if per_body.len() == 1 { "one body".to_string() } else { format!("{} bodies", per_body.len()) },
+        per_body.join("; "),
         b.particles.total_mass()
     );
     println!("  materials  {}", b.model.materials.iter().map(|m| format!("{} ({})", m.name, m.law.name())).collect::<Vec<_>>().join(", "));
+    let formulation = match b.settings.formulation {
+        Formulation::Irreducible => "irreducible (displacement)".to_string(),
+        Formulation::Mixed => "mixed u-p with PPP stabilisation".to_string(),
+    };
+    let scheme = match b.settings.scheme {
+        TimeScheme::Newmark => "Newmark (trapezoidal)".to_string(),
+        TimeScheme::Bossak { alpha_m } => format!("Bossak, alpha_m = {alpha_m}"),
+        TimeScheme::QuasiStatic => "quasi-static".to_string(),
+    };
     println!(
-        "  solver     {:?}, {:?}, dt = {:e} s to {:e} s ({} steps)",
-        b.settings.formulation,
-        b.settings.scheme,
+        "  solver     {formulation}, {scheme}, dt = {:e} s to {:e} s ({} steps at most)",
         b.control.dt,
         b.control.end_time,
-        (b.control.end_time / b.control.dt).ceil()
+        thousands((b.control.end_time / b.control.dt).ceil() as usize)
     );
-    println!("  output     every {:e} s", b.control.output_every);
+    // Unknowns if every node of the elements holding points were active (the start).
+    let ndn = if b.settings.formulation == Formulation::Mixed { D + 1 } else { D };
+    let mut active = vec![false; m.n_nodes()];
+    let mut located = talus::step::locate::Located::default();
+    if talus::step::locate::locate(m, &b.particles.x, &mut located).is_ok() {
+        for &e in &located.active {
+            m.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
+        }
+    }
+    let free = talus::linalg::DofMap::new(ndn, &active, &b.model.fixed).n_free;
+    println!("  unknowns   {} at the start ({ndn} per active node)", thousands(free));
+    let symmetric = footprint::symmetric(&b.model, &b.settings);
+    let need = footprint::bytes(D, m.n_nodes() as f64, m.n_elements() as f64, b.particles.len() as f64, symmetric);
+    let free_mem = footprint::available().map(|f| format!(" of the {} free", footprint::human(f))).unwrap_or_default();
+    println!("  memory     about {}{free_mem}", footprint::human(need));
+    println!("  output     every {:e} s{}", b.control.output_every, if b.control.vtu { "" } else { " (no VTU)" });
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! `grid.min`; [`dimension`] reads it and [`build`] builds for a given D.
 
 use super::schema::*;
-use super::{Case, CaseError};
+use super::{Case, CaseError, footprint};
 use crate::dim::{AXES, side_names};
 use crate::grid::element::quadrature::{HEX_COUNTS, TRIANGLE_COUNTS};
 use crate::grid::{ElementKind, Family, StructuredGrid};
@@ -145,6 +145,27 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         c.require(dim_of == D, "grid.element", e, &format!("is a {dim_of}D element; this grid is {D}D (use {:?})", kind.name()))?;
     }
     let diagonal = g.diagonal;
+    let elements = total_cells * kind.elements_per_cell() as f64;
+    let nodes = cells.iter().map(|&n| n as f64 + 1.0).product::<f64>();
+    // (Without the CG scratch: a fixed 80 MB does not decide whether a case fits.)
+    let memory = |points: f64| footprint::bytes(D, nodes, elements, points, false);
+    let fits = |key: &str, value: &dyn std::fmt::Debug, points: f64| -> Result<(), CaseError> {
+        match footprint::available() {
+            Some(free) if memory(points) > free => Err(c.err(
+                key,
+                value,
+                format!(
+                    "needs about {} ({} cells{}), more than the {} this machine has free",
+                    footprint::human(memory(points)),
+                    total_cells,
+                    if points > 0.0 { format!(", up to {points:.3e} points") } else { String::new() },
+                    footprint::human(free)
+                ),
+            )),
+            _ => Ok(()),
+        }
+    };
+    fits("grid.cell_size", &g.cell_size, 0.0)?;
     let mesh = StructuredGrid { origin: gmin, cell: [g.cell_size; D], cells, kind, diagonal }.build();
 
     // Materials.
@@ -234,6 +255,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     c.require(!s.bodies.is_empty(), "bodies", "[]", "define at least one body")?;
     let mut particles = Particles::default();
     let mut body_names = Vec::new();
+    let mut points_bound = 0.0;
     for (i, b) in s.bodies.iter().enumerate() {
         let key = |k: &str| format!("bodies[{i}].{k}");
         let (name, material, shape, ppc, velocity): (_, _, BodyShape<D>, _, _) = match b {
@@ -292,6 +314,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             BodyShape::Box { .. } => kind.default_points(),
         });
         c.require(allowed.contains(&ppc), &key("points_per_cell"), ppc, &format!("must be one of {allowed:?} for this body and element"))?;
+        // At most ppc points per element of the cells the body's bounding box covers.
+        let box_cells: f64 = (0..D).map(|k| ((hi[k] - lo[k]) / g.cell_size).ceil().max(1.0)).product();
+        points_bound += box_cells * kind.elements_per_cell() as f64 * ppc as f64;
+        fits(&key("points_per_cell"), &ppc, points_bound)?;
         let seeds = seed_points(&shape, g.cell_size, ppc, kind, diagonal).map_err(|m| c.err(key("shape"), &shape, m))?;
         c.require(particles.len() + seeds.len() <= u32::MAX as usize / 2, &key("points_per_cell"), ppc, "too many material points")?;
         let density = model.materials[mi].density;

@@ -2,6 +2,7 @@
 //! validation of values that name the key and the value.
 
 pub mod build;
+pub mod footprint;
 pub mod overrides;
 pub mod schema;
 

@@ -181,6 +181,17 @@ pub enum BodySpec {
     },
 }
 
+impl BodySpec {
+    /// Points per element as the case gives it (None: the default).
+    pub fn points_per_cell(&self) -> Option<usize> {
+        match self {
+            BodySpec::Rectangle { points_per_cell, .. }
+            | BodySpec::Polygon { points_per_cell, .. }
+            | BodySpec::Cylinder { points_per_cell, .. } => *points_per_cell,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum AxisName {

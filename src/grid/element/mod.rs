@@ -44,6 +44,16 @@ pub enum Family {
 }
 
 impl ElementKind {
+    /// Elements of this kind in one cell of the structured grid (a square into 2 triangles, a
+    /// cube into 6 tetrahedra).
+    pub fn elements_per_cell(self) -> usize {
+        match self {
+            ElementKind::Tri3 => 2,
+            ElementKind::Tet4 => 6,
+            ElementKind::Quad4 | ElementKind::Hex8 => 1,
+        }
+    }
+
     /// The simplex or cube of dimension `dim`.
     pub const fn of(family: Family, dim: usize) -> Self {
         match (family, dim) {

@@ -1,0 +1,54 @@
+//! The memory a case needs, estimated before anything is allocated, so that a case too large
+//! for the machine is refused with a clear error instead of aborting half-way (a 4.9e7-cell
+//! grid once asked for 4.7 GB and was killed).
+//!
+//! bytes ≈ points × P_D + nodes × N_D + elements × E_D: the points with their trial states and
+//! tangents; per node the coordinates, fixity, nodal fields and equations; per element the
+//! connectivity, location bins and matrix blocks. The constants are fitted to the peak heap of
+//! the quick column (7,200 and 1,800 points, a grid three times taller), the cantilever and the
+//! 3D quarter column on hexahedra and tetrahedra (counted by `tests/footprint.rs`, which holds the
+//! estimate within a factor of two of those peaks) and rounded up: 2D 750 B per point, 200 per
+//! node, 220 per element; 3D 2.7 kB, 100, 130. The bench's fully active 3D grid (2.7 kB per point
+//! at 8 points per hexahedron) agrees. Not covered: `solver.linear_solver = "iterative"`, whose
+//! Krylov scratch (5,000 iterations allowed) took 77 MB on the 1,920-point cantilever where the
+//! default `auto` took 2.4 MB.
+
+/// Peak heap bytes per material point, mesh node and element.
+const fn per_point(dim: usize) -> f64 {
+    if dim == 2 { 800.0 } else { 2800.0 }
+}
+const fn per_node(dim: usize) -> f64 {
+    if dim == 2 { 200.0 } else { 120.0 }
+}
+const fn per_element(dim: usize) -> f64 {
+    if dim == 2 { 250.0 } else { 150.0 }
+}
+
+/// What faer's conjugate gradient sets aside on its first use in a process (measured: 75 MB on
+/// the cantilever whatever its size); only symmetric systems take that path.
+const CG_SCRATCH: f64 = 80e6;
+
+/// Estimated peak heap bytes of a run; `symmetric`: its systems are symmetric (irreducible, every
+/// law with a symmetric tangent), so the Krylov path is CG.
+pub fn bytes(dim: usize, nodes: f64, elements: f64, points: f64, symmetric: bool) -> f64 {
+    points * per_point(dim) + nodes * per_node(dim) + elements * per_element(dim) + if symmetric { CG_SCRATCH } else { 0.0 }
+}
+
+/// Whether a model's systems are symmetric (see [`bytes`]).
+pub fn symmetric<const D: usize>(model: &crate::model::Model<D>, settings: &crate::step::StepSettings) -> bool {
+    use crate::material::ConstitutiveLaw;
+    settings.formulation == crate::step::Formulation::Irreducible && model.materials.iter().all(|m| m.law.symmetric_tangent())
+}
+
+/// Memory this process may still take (bytes): Linux's MemAvailable; None where unknown.
+pub fn available() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// "1.2 GB", "340 MB".
+pub fn human(bytes: f64) -> String {
+    if bytes >= 1e9 { format!("{:.1} GB", bytes / 1e9) } else { format!("{:.0} MB", (bytes / 1e6).max(1.0)) }
+}
