@@ -219,6 +219,23 @@ fn print_summary(s: &Summary, out: &Path) {
         "  energy     kinetic {:.4e}, stored {:.4e}, potential change {:.4e} J{per}",
         s.energy.kinetic, s.energy.strain, s.energy.potential
     );
+    if let Some(c) = &s.column {
+        let state = match c.rest_time {
+            Some(t) => {
+                format!("at rest from t = {t:.6} s{}", c.rest_dimensionless_time.map(|t| format!(" (T = {t:.3})")).unwrap_or_default())
+            }
+            None => "not at rest".to_string(),
+        };
+        let runout = [("right", c.runout_right), ("left", c.runout_left)]
+            .iter()
+            .filter_map(|(side, r)| r.map(|r| format!("runout {side} {r:.4}")))
+            .collect::<Vec<_>>()
+            .join(", ");
+        println!("  column     {state}; {runout}; height {:.4} m (H/l0 = {:.4})", c.max_height, c.height_ratio);
+    }
+    if let Some(e) = &s.error {
+        println!("  note       {e}");
+    }
     println!("  output     {}/ (particles.pvd, grid.vtu, time_series.csv, summary.json)", out.display());
 }
 
