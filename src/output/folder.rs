@@ -6,7 +6,7 @@
 //!   leaves a stale one behind.
 //! - **No mixing**: a new run refuses a folder that holds another run's results (a `--resume`
 //!   continues them; `--overwrite` first removes talus' own files — snapshots, collections,
-//!   time series, summary, case, checkpoint — and nothing else).
+//!   time series, summary, case, checkpoint, `talus plot`'s figures — and nothing else).
 
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, Write};
@@ -40,6 +40,9 @@ pub fn is_output_file(name: &str) -> bool {
     matches!(name, "summary.json" | "case.toml" | "checkpoint.bin" | "time_series.csv" | "particles.pvd" | "grid.pvd" | "grid.vtu")
         || numbered("particles_")
         || numbered("grid_")
+        // `talus plot`'s figures (src/plot/report.rs).
+        || matches!(name, "energy.png" | "runout.png" | "heights.png" | "corner_angle.png")
+        || (name.starts_with("configurations_") && name.ends_with(".png"))
         || (name.starts_with('.') && name.ends_with(".tmp"))
 }
 
@@ -132,17 +135,17 @@ mod tests {
     fn earlier_results_are_refused_or_removed_but_nothing_else() {
         let d = tmp("results");
         std::fs::create_dir_all(&d).unwrap();
-        for f in ["summary.json", "particles_00003.vtu", "grid.vtu", "notes.txt", "particles_final.vtu"] {
+        for f in ["summary.json", "particles_00003.vtu", "grid.vtu", "energy.png", "notes.txt", "particles_final.vtu", "photo.png"] {
             std::fs::write(d.join(f), "x").unwrap();
         }
         let e = claim(&d, Claim::Fresh { overwrite: false }, "").unwrap_err();
-        assert!(e.contains("3 files") && e.contains("--overwrite") && e.contains("--resume"), "{e}");
+        assert!(e.contains("4 files") && e.contains("--overwrite") && e.contains("--resume"), "{e}");
         assert!(claim(&d, Claim::Resume, "").is_ok());
         claim(&d, Claim::Fresh { overwrite: true }, "").unwrap();
         let mut left: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
         left.sort();
         // A user's own files stay, including one that only looks like a snapshot.
-        assert_eq!(left, [".talus.lock", "notes.txt", "particles_final.vtu"]);
+        assert_eq!(left, [".talus.lock", "notes.txt", "particles_final.vtu", "photo.png"]);
         std::fs::remove_dir_all(&d).ok();
     }
 }
