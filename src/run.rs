@@ -397,14 +397,9 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         state.finished = state.rest_time.is_some() || run.sim.time >= end * (1.0 - 1e-12);
         state.wall_seconds = wall();
         if run.control.checkpoint {
-            let ck = checkpoint::Checkpoint {
-                fingerprint: case.fingerprint(),
-                sim: run.sim.state(),
-                progress: state.clone(),
-                particles: run.sim.particles.clone(),
-                output_state: serde_json::to_string(&out.index)?,
-            };
-            checkpoint::write(&ck_path, &ck).context("writing checkpoint.bin")?;
+            let index = serde_json::to_string(&out.index)?;
+            checkpoint::write(&ck_path, case.fingerprint(), &run.sim.state(), &state, &run.sim.particles, &index)
+                .context("writing checkpoint.bin")?;
         }
         out.write_json("summary.json", &summary(case, &run, &e0, wall(), state.finished, None, state.rest_time))?;
         if at_snapshot {

@@ -253,14 +253,22 @@ fn read_particles<const D: usize>(r: &mut R) -> Result<Particles<D>, String> {
     Ok(p)
 }
 
-pub fn write<const D: usize>(path: &Path, ck: &Checkpoint<D>) -> std::io::Result<()> {
-    let mut w = W(Vec::with_capacity(ck.particles.len() * POINT_BYTES + 4096));
+/// Write a checkpoint of these parts (borrowed: a run does not copy its particles to save them).
+pub fn write<const D: usize>(
+    path: &Path,
+    fingerprint: u64,
+    sim: &SimulationState,
+    progress: &Progress,
+    particles: &Particles<D>,
+    output_state: &str,
+) -> std::io::Result<()> {
+    let mut w = W(Vec::with_capacity(particles.len() * POINT_BYTES + 4096));
     w.u(D as u64);
-    w.u(ck.fingerprint);
-    write_sim(&mut w, &ck.sim);
-    write_progress(&mut w, &ck.progress);
-    write_particles(&mut w, &ck.particles);
-    w.bytes(ck.output_state.as_bytes());
+    w.u(fingerprint);
+    write_sim(&mut w, sim);
+    write_progress(&mut w, progress);
+    write_particles(&mut w, particles);
+    w.bytes(output_state.as_bytes());
     let mut file = Vec::with_capacity(w.0.len() + 24);
     file.extend_from_slice(MAGIC);
     file.extend_from_slice(&(w.0.len() as u64).to_le_bytes());
@@ -338,7 +346,7 @@ mod tests {
 
     fn bytes(ck: &Checkpoint<3>) -> Vec<u8> {
         let dir = std::env::temp_dir().join(format!("talus-ck-{}-{:p}", std::process::id(), ck));
-        write(&dir, ck).unwrap();
+        write(&dir, ck.fingerprint, &ck.sim, &ck.progress, &ck.particles, &ck.output_state).unwrap();
         let b = std::fs::read(&dir).unwrap();
         std::fs::remove_file(&dir).ok();
         b
