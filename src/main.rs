@@ -326,13 +326,12 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         case.spec.grid.cell_size
     );
     let bd = &case.spec.boundary;
-    let word = |c: talus::model::SideCondition| serde_json::to_value(c).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
     let mut sides = vec![("left", bd.left), ("right", bd.right), ("bottom", bd.bottom), ("top", bd.top)];
     if D == 3 {
         sides.push(("front", bd.front.unwrap_or_default()));
         sides.push(("back", bd.back.unwrap_or_default()));
     }
-    println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", word(*c))).collect::<Vec<_>>().join(", "));
+    println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", talus::case::spelt(c))).collect::<Vec<_>>().join(", "));
     println!("  gravity    ({}) m/s²", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
     let bodies = &case.spec.bodies;
     let per_body: Vec<String> = b
@@ -368,19 +367,8 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         b.control.end_time,
         thousands((b.control.end_time / b.control.dt).ceil() as usize)
     );
-    // Unknowns if every node of the elements holding points were active (the start).
-    let ndn = if b.settings.formulation == Formulation::Mixed { D + 1 } else { D };
-    let mut active = vec![false; m.n_nodes()];
-    let mut located = talus::step::locate::Located::default();
-    if talus::step::locate::locate(m, &b.particles.x, &mut located).is_ok() {
-        for &e in &located.active {
-            m.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
-        }
-    }
-    let free = talus::linalg::DofMap::new(ndn, &active, &b.model.fixed).n_free;
-    println!("  unknowns   {} at the start ({ndn} per active node)", thousands(free));
-    let symmetric = footprint::symmetric(&b.model, &b.settings);
-    let need = footprint::bytes(D, m.n_nodes() as f64, m.n_elements() as f64, b.particles.len() as f64, symmetric);
+    println!("  unknowns   {} at the start ({} per active node)", thousands(b.initial_unknowns()), b.unknowns_per_node());
+    let need = b.memory_estimate();
     let free_mem = footprint::available().map(|f| format!(" of the {} free", footprint::human(f))).unwrap_or_default();
     println!("  memory     about {}{free_mem}", footprint::human(need));
     println!("  output     every {:e} s{}", b.control.output_every, if b.control.vtu { "" } else { " (no VTU)" });

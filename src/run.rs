@@ -61,6 +61,11 @@ impl<const D: usize> Run<D> {
         Self { sim, control: b.control, snapshots: b.snapshots, scales: b.scales, column: b.column }
     }
 
+    /// Whether the clock has reached the case's end time.
+    fn at_end(&self) -> bool {
+        self.sim.time >= self.control.end_time * (1.0 - 1e-12)
+    }
+
     fn dimensionless_time(&self) -> Option<f64> {
         self.scales.map(|s| s.dimensionless_time(self.sim.time))
     }
@@ -334,7 +339,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         out.truncate_after(run.sim.time);
         state = ck.progress;
         // A run that ended at its end time goes on when the case now ends later; one at rest is over.
-        state.finished = state.rest_time.is_some() || run.sim.time >= end * (1.0 - 1e-12);
+        state.finished = state.rest_time.is_some() || run.at_end();
         if state.finished {
             let why = match state.rest_time {
                 Some(t) => format!("came to rest at t = {t:.6e} s"),
@@ -363,8 +368,8 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
     }
     let halt = opts.until.unwrap_or(f64::INFINITY);
-    let close = |a: f64, b: f64, dt: f64| b - a <= 1e-9 * dt;
-    while !(run.sim.time >= end * (1.0 - 1e-12) || close(run.sim.time, halt, run.sim.dt)) {
+    // The halt is reached as Simulation::advance reaches it (within 1e-9 Δt).
+    while !(run.at_end() || halt - run.sim.time <= 1e-9 * run.sim.dt) {
         let target = (state.next_snapshot as f64 * every).min(end);
         if let Err(e) = run.sim.advance(target, halt, progress) {
             let msg = e.to_string();
@@ -394,7 +399,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
                 }
             }
         }
-        state.finished = state.rest_time.is_some() || run.sim.time >= end * (1.0 - 1e-12);
+        state.finished = state.rest_time.is_some() || run.at_end();
         state.wall_seconds = wall();
         if run.control.checkpoint {
             let index = serde_json::to_string(&out.index)?;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 use talus::bench::{CountingAllocator, peak, reset_peak};
-use talus::case::{Case, build, footprint};
+use talus::case::{Case, build};
 use talus::simulation::Simulation;
 
 #[global_allocator]
@@ -15,14 +15,7 @@ static TURN: std::sync::Mutex<()> = std::sync::Mutex::new(());
 fn measured<const D: usize>(case: &Case, steps: usize) -> (f64, f64) {
     let before = reset_peak().expect("this binary counts its heap");
     let b = build::<D>(case).unwrap();
-    let m = &b.model.mesh;
-    let estimate = footprint::bytes(
-        D,
-        m.n_nodes() as f64,
-        m.n_elements() as f64,
-        b.particles.len() as f64,
-        footprint::symmetric(&b.model, &b.settings),
-    );
+    let estimate = b.memory_estimate();
     let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
     let dt = b.control.dt;
     sim.advance_to(steps as f64 * dt, &mut ()).unwrap();

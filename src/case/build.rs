@@ -377,7 +377,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         threads: sv.threads,
     };
     let particle_fields = s.output.particle_fields.clone().unwrap_or_else(|| ParticleField::ALL.to_vec());
-    for (key, names) in [("output.particle_fields", spelt(&particle_fields)), ("output.grid_fields", spelt(&s.output.grid_fields))] {
+    for (key, names) in [
+        ("output.particle_fields", particle_fields.iter().map(spelt).collect::<Vec<_>>()),
+        ("output.grid_fields", s.output.grid_fields.iter().map(spelt).collect()),
+    ] {
         if let Some(k) = (1..names.len()).find(|&k| names[..k].contains(&names[k])) {
             c.require(false, key, &names[k], "names a field twice")?;
         }
@@ -461,9 +464,37 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     Ok(Built { model, particles, settings, control, scales, column, body_names, snapshots })
 }
 
-/// Names as the case file spells them.
-fn spelt<T: serde::Serialize>(v: &[T]) -> Vec<String> {
-    v.iter().map(|f| serde_json::to_value(f).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()).collect()
+/// A value's name as the case file spells it (an enum's serde name).
+pub fn spelt<T: serde::Serialize>(v: &T) -> String {
+    serde_json::to_value(v).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
+}
+
+impl<const D: usize> Built<D> {
+    /// Free unknowns of the first step: every node of the elements holding points is active.
+    pub fn initial_unknowns(&self) -> usize {
+        let mesh = &self.model.mesh;
+        let mut located = crate::step::locate::Located::default();
+        if crate::step::locate::locate(mesh, &self.particles.x, &mut located).is_err() {
+            return 0;
+        }
+        let mut active = vec![false; mesh.n_nodes()];
+        for &e in &located.active {
+            mesh.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
+        }
+        crate::linalg::DofMap::new(self.unknowns_per_node(), &active, &self.model.fixed).n_free
+    }
+
+    /// D, or D + 1 with the mixed formulation's pressure.
+    pub fn unknowns_per_node(&self) -> usize {
+        if self.settings.formulation == crate::step::Formulation::Mixed { D + 1 } else { D }
+    }
+
+    /// Estimated peak heap bytes of the run (see [`footprint`]).
+    pub fn memory_estimate(&self) -> f64 {
+        let m = &self.model.mesh;
+        let symmetric = footprint::symmetric(&self.model, &self.settings);
+        footprint::bytes(D, m.n_nodes() as f64, m.n_elements() as f64, self.particles.len() as f64, symmetric)
+    }
 }
 
 /// Build the case in its own dimension, to validate it; returns its number of material points.

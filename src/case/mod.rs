@@ -6,7 +6,7 @@ pub mod footprint;
 pub mod overrides;
 pub mod schema;
 
-pub use build::{Built, RunControl, Scales, build, dimension, validate};
+pub use build::{Built, RunControl, Scales, build, dimension, spelt, validate};
 pub use schema::CaseFile;
 
 use std::path::{Path, PathBuf};
