@@ -90,7 +90,7 @@ pub fn reset_peak() -> Option<usize> {
     COUNTING.load(Ordering::Relaxed).then_some(now)
 }
 
-pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize, dt: f64) -> BenchRow {
+pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize, dt: f64) -> anyhow::Result<BenchRow> {
     let heap0 = reset_peak();
     let h = 1.0 / n as f64;
     let (kind, ppc) = if D == 2 { (ElementKind::Tri3, 3) } else { (ElementKind::Hex8, 8) };
@@ -110,11 +110,12 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
     let seeds = seed_points(&BodyShape::Box { min: [0.0; D], max: [1.0; D] }, h, ppc, kind, Diagonal::Right).unwrap();
     p.add_body(&seeds, model.materials[0].density, [0.0; D], 0, 0);
     let mut st = Stepper::new(StepSettings { scheme: TimeScheme::Newmark, linear_solver: solver, ..Default::default() });
-    let first = st.step(&model, &mut p, dt).expect("benchmark step");
+    let failed = |e| anyhow::anyhow!("benchmark {n}^{D} {law}, dt = {dt:e} s: {e}");
+    let first = st.step(&model, &mut p, dt).map_err(failed)?;
     let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut unknowns = first.unknowns;
     for _ in 0..steps {
-        let r = st.step(&model, &mut p, dt).expect("benchmark step");
+        let r = st.step(&model, &mut p, dt).map_err(failed)?;
         let passes = (r.newton.iterations + 1) as f64;
         its.push(r.newton.iterations as f64);
         p2g.push(r.times.p2g + r.times.locate);
@@ -124,7 +125,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         pps.push(p.len() as f64 * passes / r.times.assemble);
         unknowns = r.unknowns;
     }
-    BenchRow {
+    Ok(BenchRow {
         n,
         law,
         solver: match solver {
@@ -142,7 +143,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         g2p_s: median(g2p),
         points_per_s: median(pps),
         bytes_per_point: heap0.map(|h| (PEAK.load(Ordering::Relaxed) - h) as f64 / p.len() as f64),
-    }
+    })
 }
 
 /// Nanoseconds per call of a law's stress update (with and without tangent) at fixed trial
@@ -189,6 +190,23 @@ pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
 
 pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f64], solvers: &[LinearSolverKind]) -> anyhow::Result<()> {
     anyhow::ensure!(dim == 2 || dim == 3, "--dim {dim}: the dimension is 2 or 3");
+    anyhow::ensure!(steps >= 1, "--steps {steps}: time at least one step");
+    anyhow::ensure!(!sizes.is_empty() && !dts.is_empty() && !solvers.is_empty(), "--sizes, --dt and --solvers each need a value");
+    for &n in sizes {
+        anyhow::ensure!(n >= 1, "--sizes {n}: a grid has at least one cell per side");
+        // The grids: T3 (two per square, 3 points each) or H8 (8 points each), fully active.
+        let cells = (n as f64).powi(dim as i32);
+        let (elements, points) = if dim == 2 { (2.0 * cells, 6.0 * cells) } else { (cells, 8.0 * cells) };
+        let need = crate::case::footprint::bytes(dim, (n as f64 + 1.0).powi(dim as i32), elements, points, true);
+        if let Some(free) = crate::case::footprint::available() {
+            anyhow::ensure!(
+                need <= free,
+                "--sizes {n}: the {n}^{dim} grid needs about {} and this machine has {} free",
+                crate::case::footprint::human(need),
+                crate::case::footprint::human(free)
+            );
+        }
+    }
     println!("stress update, ns per call (one thread, median of 5 × 2e5 calls):");
     println!("{:>16} {:>14} {:>10} {:>14}", "law", "state", "update", "with tangent");
     for (law, state, a, b) in law_timings() {
@@ -221,7 +239,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         for &n in sizes {
             for law in ["neo_hookean", "drucker_prager"] {
                 for &s in &solvers {
-                    let r = if dim == 2 { measure::<2>(n, law, s, steps, dt) } else { measure::<3>(n, law, s, steps, dt) };
+                    let r = if dim == 2 { measure::<2>(n, law, s, steps, dt)? } else { measure::<3>(n, law, s, steps, dt)? };
                     println!(
                         "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>11.3e} {:>9.0}",
                         dt,

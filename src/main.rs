@@ -50,10 +50,10 @@ enum Command {
         overwrite: bool,
         /// Stop at the end of the step that reaches this simulated time (s); continue the run
         /// with --resume (it is then the same run as one never stopped).
-        #[arg(long, value_name = "SECONDS")]
+        #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
         until: Option<f64>,
         /// Worker threads [default: the case's solver.threads, or all cores].
-        #[arg(long)]
+        #[arg(long, value_parser = thread_count)]
         threads: Option<usize>,
         /// Print every Newton iteration.
         #[arg(short, long)]
@@ -74,7 +74,7 @@ enum Command {
         dir: PathBuf,
         /// Snapshot times to draw, in T (or seconds when the case has no [scales]); the last
         /// snapshot is always added.
-        #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
+        #[arg(long, value_delimiter = ',', default_value = "0,0.2,0.4,0.6,0.8", value_parser = clock, allow_hyphen_values = true)]
         at: Vec<f64>,
     },
     /// Compare runs: the seed's Fig. 2 layout (rows: runs, columns: times), curves, a table.
@@ -86,7 +86,7 @@ enum Command {
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
         /// Times of the configuration panels (T, or seconds without [scales]); the last snapshot is always added.
-        #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.2, 0.4, 0.6, 0.8])]
+        #[arg(long, value_delimiter = ',', default_value = "0,0.2,0.4,0.6,0.8", value_parser = clock, allow_hyphen_values = true)]
         at: Vec<f64>,
         /// Only curves and the table.
         #[arg(long)]
@@ -101,7 +101,7 @@ enum Command {
         #[arg(long, default_value_t = 2)]
         dim: usize,
         /// Cells per side of the square (cubic) benchmark grids.
-        #[arg(long, value_delimiter = ',', default_values_t = [100usize, 200])]
+        #[arg(long, value_delimiter = ',', default_value = "100,200")]
         sizes: Vec<usize>,
         /// Steps timed per size (the median is reported).
         #[arg(long, default_value_t = 5)]
@@ -110,12 +110,39 @@ enum Command {
         #[arg(long)]
         iterative: bool,
         /// Linear solvers to time (direct, auto, iterative); e.g. --solvers auto for 1M points in 3D.
-        #[arg(long, value_delimiter = ',', default_values_t = [String::from("direct"), String::from("auto")])]
+        #[arg(long, value_delimiter = ',', default_value = "direct,auto")]
         solvers: Vec<String>,
         /// Time steps to time (s).
-        #[arg(long, value_delimiter = ',', default_values_t = [1e-5, 2e-3])]
+        #[arg(long, value_delimiter = ',', default_value = "1e-5,2e-3", value_parser = positive, allow_hyphen_values = true)]
         dt: Vec<f64>,
     },
+}
+
+/// A snapshot clock (T or s): a finite number ≥ 0.
+fn clock(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a time ≥ 0")),
+        Err(e) => Err(format!("'{s}' is not a number ({e}); give times separated by commas, e.g. 0,0.2,0.4")),
+    }
+}
+
+/// A thread count ≥ 1.
+fn thread_count(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("give at least 1 thread (leave --threads out to use all cores)".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("'{s}' is not a whole number ({e})")),
+    }
+}
+
+/// A finite number > 0.
+fn positive(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("{v} is not a number > 0")),
+        Err(e) => Err(format!("'{s}' is not a number ({e})")),
+    }
 }
 
 struct Bar {
@@ -239,11 +266,12 @@ fn print_summary(s: &Summary, out: &Path) {
     println!("  output     {}/ (particles.pvd, grid.vtu, time_series.csv, summary.json)", out.display());
 }
 
-fn set_threads(n: usize) -> anyhow::Result<()> {
+/// `what` names where `n` came from ("--threads", or the case file's key).
+fn set_threads(n: usize, what: &str) -> anyhow::Result<()> {
     // More threads than 4× the cores only oversubscribes (and a typo like 100000 would spawn
     // threads for minutes): refuse, naming the bound.
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    anyhow::ensure!(n <= 4 * cores, "--threads {n}: more than 4 × the {cores} cores of this machine");
+    anyhow::ensure!(n <= 4 * cores, "{what} {n}: more than 4 × the {cores} cores of this machine");
     if n > 0 {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
@@ -266,7 +294,10 @@ fn real_main() -> anyhow::Result<()> {
     match cli.command {
         Command::Run { case, out, set, resume, overwrite, until, threads, verbose, quiet } => {
             let case = Case::load(&case, &set)?;
-            set_threads(threads.unwrap_or(case.spec.solver.threads))?;
+            match threads {
+                Some(n) => set_threads(n, "--threads")?,
+                None => set_threads(case.spec.solver.threads, &format!("{}: solver.threads =", case.file()))?,
+            }
             let stem = case.path.file_stem().and_then(|s| s.to_str()).unwrap_or("case").to_string();
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem));
             let opts = RunOptions { out_dir: out.clone(), resume, overwrite, verbose, until };

@@ -312,6 +312,12 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         bail!("--until: {} turns checkpoints off (output.checkpoint = false), so the stopped run could not be resumed", case.file());
     }
     run.sim.stepper.settings.verbose = opts.verbose;
+    if opts.resume && !opts.out_dir.join("checkpoint.bin").exists() {
+        bail!(
+            "{}: no checkpoint to resume from (no talus run was stopped here); run without --resume to start one",
+            opts.out_dir.display()
+        );
+    }
     let how = if opts.resume { Claim::Resume } else { Claim::Fresh { overwrite: opts.overwrite } };
     let _lock = folder::claim(&opts.out_dir, how, &format!("running {}", case.file())).map_err(anyhow::Error::msg)?;
     let mut out = OutputWriter::create(&opts.out_dir).with_context(|| format!("creating {}", opts.out_dir.display()))?;

@@ -5,6 +5,8 @@
 //! inside the rest detector's window (one quiet snapshot seen). A finished run resumed changes
 //! nothing. And the run owns its folder: a second run into it is refused, as are old results.
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use talus::case::Case;
@@ -12,46 +14,9 @@ use talus::run::{Progress, RunOptions, run};
 use talus::simulation::{Status, StepObserver};
 use talus::step::StepError;
 
-/// A small sand column on 0.02 m triangles, run to rest at Δt = 4e-3 s with at most four Newton
-/// iterations per step: both formulations cut the step tens of times on the way (about 2 s).
-const CASE: &str = r#"
-title = "small column"
-[grid]
-min = [-0.3, 0.0]
-max = [0.3, 0.12]
-cell_size = 0.02
-element = "triangle"
-diagonal = "alternate"
-[boundary]
-bottom = "fixed"
-left = "slip"
-right = "slip"
-[materials.sand]
-model = "drucker_prager"
-density = 2200.0
-youngs_modulus = 200e3
-poisson_ratio = 0.29
-friction_coefficient = 0.633
-[[bodies]]
-shape = "rectangle"
-material = "sand"
-min = [-0.06, 0.0]
-max = [0.06, 0.1]
-points_per_cell = 3
-[solver]
-dt = 4e-3
-max_iterations = 4
-end_time = 1.0
-[output]
-every = 0.01
-[scales]
-length = 0.06
-height = 0.1
-[column]
-left_edge = -0.06
-right_edge = 0.06
-rest_fraction = 1e-3
-"#;
+/// The shared small sand column (tests/common): run to rest at Δt = 4e-3 s with at most four
+/// Newton iterations per step, both formulations cut the step tens of times on the way.
+const CASE: &str = common::SMALL_COLUMN;
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("talus-resume-{}-{name}", std::process::id()));

@@ -21,8 +21,8 @@ pub struct Case {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
-    #[error("{file}: cannot read the case: {source}")]
-    Io { file: String, source: std::io::Error },
+    #[error("{file}: cannot read the case: {reason}")]
+    Io { file: String, reason: std::io::Error },
     #[error("{file}: {message}")]
     Parse { file: String, message: String },
     #[error("{file}: {key} = {value}: {message}")]
@@ -34,7 +34,7 @@ pub enum CaseError {
 impl Case {
     /// Read a case file and apply `key.path=value` overrides.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Self, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Io { file: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|reason| CaseError::Io { file: path.display().to_string(), reason })?;
         Self::from_str(&text, path, overrides)
     }
 

@@ -41,8 +41,9 @@ pub fn is_output_file(name: &str) -> bool {
         || numbered("particles_")
         || numbered("grid_")
         // `talus plot`'s figures (src/plot/report.rs).
-        || matches!(name, "energy.png" | "runout.png" | "heights.png" | "corner_angle.png")
-        || (name.starts_with("configurations_") && name.ends_with(".png"))
+        || name.strip_suffix(".png").or_else(|| name.strip_suffix(".svg")).is_some_and(|stem| {
+            matches!(stem, "energy" | "runout" | "heights" | "corner_angle") || stem.starts_with("configurations_")
+        })
         || (name.starts_with('.') && name.ends_with(".tmp"))
 }
 
@@ -135,11 +136,20 @@ mod tests {
     fn earlier_results_are_refused_or_removed_but_nothing_else() {
         let d = tmp("results");
         std::fs::create_dir_all(&d).unwrap();
-        for f in ["summary.json", "particles_00003.vtu", "grid.vtu", "energy.png", "notes.txt", "particles_final.vtu", "photo.png"] {
+        for f in [
+            "summary.json",
+            "particles_00003.vtu",
+            "grid.vtu",
+            "energy.png",
+            "configurations_pressure.svg",
+            "notes.txt",
+            "particles_final.vtu",
+            "photo.png",
+        ] {
             std::fs::write(d.join(f), "x").unwrap();
         }
         let e = claim(&d, Claim::Fresh { overwrite: false }, "").unwrap_err();
-        assert!(e.contains("4 files") && e.contains("--overwrite") && e.contains("--resume"), "{e}");
+        assert!(e.contains("5 files") && e.contains("--overwrite") && e.contains("--resume"), "{e}");
         assert!(claim(&d, Claim::Resume, "").is_ok());
         claim(&d, Claim::Fresh { overwrite: true }, "").unwrap();
         let mut left: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();

@@ -1,15 +1,20 @@
-//! PNG figures with plotters' bitmap backend and an embedded DejaVu font: no system fonts, no
-//! display. Two kinds of figure: particle configurations coloured by a field (one panel per
-//! time, runs side by side for comparisons), and curves against time.
+//! Figures with plotters, each written twice: PNG (the bitmap backend, with an embedded DejaVu
+//! font: no system fonts, no display) and SVG (vector axes, text and curves; a configuration's
+//! point cloud is embedded as a bitmap, as print figures of large point sets are). A figure is
+//! drawn by one function generic over the backend, so both files show the same thing.
+//! Two kinds: particle configurations coloured by a field (one panel per time, runs side by side
+//! for comparisons), and curves.
 
 pub mod figures;
 pub mod report;
+pub mod ticks;
 
+use crate::output::atomic::write_atomic;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 pub type PlotResult<T = ()> = Result<T, String>;
 
 static FONT: Once = Once::new();
@@ -26,23 +31,46 @@ pub fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plotting failed: {e:?}")
 }
 
-/// Viridis-like colour map on [0, 1] (piecewise linear through 6 anchors of matplotlib's viridis).
+/// A figure: its size in pixels and how to draw it on any backend.
+pub trait Figure {
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult;
+}
+
+/// Write `fig` as `stem.png` and `stem.svg` (each atomically); returns both paths.
+pub fn save(fig: &impl Figure, stem: &Path) -> PlotResult<Vec<PathBuf>> {
+    init();
+    let (w, h) = fig.size();
+    let shown = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
+
+    let mut rgb = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        fig.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(image::codecs::png::PngEncoder::new(&mut png), &rgb, w, h, image::ColorType::Rgb8).map_err(err)?;
+    let png_path = stem.with_extension("png");
+    write_atomic(&png_path, &png).map_err(|e| shown(&png_path, e))?;
+
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        fig.draw(&root)?;
+        root.present().map_err(err)?;
+    }
+    let svg_path = stem.with_extension("svg");
+    write_atomic(&svg_path, svg.as_bytes()).map_err(|e| shown(&svg_path, e))?;
+    Ok(vec![png_path, svg_path])
+}
+
+/// The colour of `t` ∈ [0, 1] on plotters' viridis map (NaN: the map's low end).
 pub fn colour(t: f64) -> RGBColor {
-    const A: [(f64, [f64; 3]); 6] = [
-        (0.0, [68.0, 1.0, 84.0]),
-        (0.2, [65.0, 68.0, 135.0]),
-        (0.4, [42.0, 120.0, 142.0]),
-        (0.6, [34.0, 168.0, 132.0]),
-        (0.8, [122.0, 209.0, 81.0]),
-        (1.0, [253.0, 231.0, 37.0]),
-    ];
     let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
-    let k = A.iter().position(|a| a.0 >= t).unwrap_or(5).max(1);
-    let (t0, c0) = A[k - 1];
-    let (t1, c1) = A[k];
-    let s = (t - t0) / (t1 - t0);
-    let c = |i: usize| (c0[i] + s * (c1[i] - c0[i])).round() as u8;
-    RGBColor(c(0), c(1), c(2))
+    ViridisRGB.get_color(t as f32)
 }
 
 /// Distinct colours for curves of several runs.
@@ -54,25 +82,3 @@ pub const SERIES: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
 ];
-
-/// Draw a vertical colour bar with its range and label.
-pub fn colour_bar(area: &Area<'_>, lo: f64, hi: f64, label: &str) -> PlotResult {
-    let (w, h) = area.dim_in_pixel();
-    let top = 30i32;
-    let bottom = h as i32 - 30;
-    let x0 = 10i32;
-    let x1 = (w as i32 / 4).max(x0 + 12);
-    for y in top..bottom {
-        let t = 1.0 - (y - top) as f64 / (bottom - top) as f64;
-        area.draw(&Rectangle::new([(x0, y), (x1, y + 1)], colour(t).filled())).map_err(err)?;
-    }
-    let font = ("sans-serif", 14).into_font();
-    for (k, t) in [0.0, 0.5, 1.0].iter().enumerate() {
-        let y = bottom - ((bottom - top) as f64 * t) as i32;
-        let v = lo + t * (hi - lo);
-        area.draw(&Text::new(format!("{v:.3}"), (x1 + 4, y - 7), font.clone())).map_err(err)?;
-        let _ = k;
-    }
-    area.draw(&Text::new(label.to_string(), (x0, 6), font)).map_err(err)?;
-    Ok(())
-}

@@ -1,6 +1,7 @@
 //! `talus plot DIR` and `talus compare DIR…`: figures from a run's output folder.
 
-use super::figures::{Colouring, Curve, Panel, configurations, curves, field_range};
+use super::figures::{Colouring, Configurations, Curve, Curves, Panel, field_range};
+use super::save;
 use crate::measure::pressure_noise::pressure_noise;
 use crate::output::read::{Series, Snapshot, read_pvd, read_series, read_snapshot};
 use std::path::{Path, PathBuf};
@@ -92,6 +93,32 @@ impl RunOutput {
     pub fn clock_name(&self) -> &'static str {
         self.snapshot_clock().1
     }
+
+    /// The time axis' label, with its unit.
+    fn clock_axis(&self) -> &'static str {
+        if self.series.column("T").is_some() { "T = t / √(h₀/g) (–)" } else { "t (s)" }
+    }
+
+    /// The energy unit: per metre of depth in plane strain.
+    fn energy_unit(&self) -> &'static str {
+        if self.summary["dimension"].as_u64() == Some(3) { "J" } else { "J/m" }
+    }
+}
+
+/// Names that tell runs apart: the formulation where that is enough, else the folder's name
+/// (and its path where even those are alike) with the formulation.
+pub fn run_labels(runs: &[&RunOutput]) -> Vec<String> {
+    let unique = |names: &[String]| names.iter().enumerate().all(|(i, n)| !names[..i].contains(n));
+    let by_formulation: Vec<String> = runs.iter().map(|r| r.label.clone()).collect();
+    if unique(&by_formulation) {
+        return by_formulation;
+    }
+    let folder = |r: &RunOutput| r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let by_folder: Vec<String> = runs.iter().map(|r| format!("{} ({})", folder(r), r.label)).collect();
+    if unique(&by_folder) {
+        return by_folder;
+    }
+    runs.iter().map(|r| format!("{} ({})", r.dir.display(), r.label)).collect()
 }
 
 fn interp(x: &[f64], y: &[f64], at: f64) -> f64 {
@@ -122,10 +149,12 @@ fn frame(snaps: &[&Snapshot]) -> ((f64, f64), (f64, f64)) {
     ((x0 - m, x1 + m), (y0.min(0.0), y1 + m))
 }
 
-const FIELDS: [(&str, &str); 2] = [("plastic_strain", "plastic strain"), ("pressure", "pressure (Pa)")];
+/// The fields configurations are coloured by: name in the files, label with unit, factor from
+/// the file's unit to the shown one. Plastic strain is dimensionless; pressure is shown in kPa.
+const FIELDS: [(&str, &str, f64); 2] = [("plastic_strain", "plastic strain εₚ (–)", 1.0), ("pressure", "pressure (kPa)", 1e-3)];
 
 /// Figures of one run: configurations at the given clock values (and the last), coloured by
-/// plastic strain and by pressure, and its curves.
+/// plastic strain and by pressure, and its curves; each as PNG and SVG.
 pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
     let run = RunOutput::open(dir)?;
     let mut want: Vec<Option<f64>> = clocks.iter().map(|&c| Some(c)).collect();
@@ -134,50 +163,72 @@ pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
     let refs: Vec<&Snapshot> = snaps.iter().map(|s| &s.1).collect();
     let (xr, yr) = frame(&refs);
     let mut written = Vec::new();
-    for (field, label) in FIELDS {
-        let c = Colouring { field: field.into(), label: label.into(), range: field_range(&refs, field) };
+    for (field, label, scale) in FIELDS {
+        let colouring = Colouring { field: field.into(), label: label.into(), range: field_range(&refs, field, scale), scale };
         let panels: Vec<Vec<Panel<'_>>> = snaps
             .iter()
             .map(|(clk, s)| vec![Panel { snapshot: s, caption: format!("{} = {clk:.2}   (t = {:.4} s)", run.clock_name(), s.time) }])
             .collect();
-        let path = dir.join(format!("configurations_{field}.png"));
-        configurations(&path, &format!("{} — coloured by {label}", run.label), &panels, &c, xr, yr)?;
-        written.push(path);
+        let title = format!("{} — coloured by {label}", run.label);
+        written.extend(save(&Configurations { title, panels, colouring, xr, yr }, &dir.join(format!("configurations_{field}")))?);
     }
     written.extend(plot_curves(&[&run], dir)?);
     Ok(written)
 }
 
-/// Curves of one or several runs against their clock.
+/// A time-series column in words, for legends.
+fn column_words(column: &str) -> &str {
+    match column {
+        "corner_angle_1" | "corner_height_1" => "corner 1",
+        "corner_angle_2" | "corner_height_2" => "corner 2",
+        "kinetic_energy" => "kinetic (points)",
+        "grid_kinetic_energy" => "kinetic (grid)",
+        "strain_energy" => "stored (strain)",
+        "runout_right" => "right front",
+        "runout_left" => "left front",
+        "max_height" => "maximum",
+        other => other,
+    }
+}
+
+/// Curves of one or several runs against their clock (PNG and SVG).
 pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, String> {
     let mut written = Vec::new();
+    let energy = format!("energy ({})", runs.first().map(|r| r.energy_unit()).unwrap_or("J/m"));
     let groups: [(&str, &str, &[&str]); 4] = [
-        ("corner_angle", "corner angle (degrees)", &["corner_angle_2", "corner_angle_1"]),
-        ("energy", "energy (J/m)", &["kinetic_energy", "grid_kinetic_energy", "strain_energy"]),
-        ("runout", "relative runout (L − l₀)/l₀", &["runout_right", "runout_left"]),
+        ("corner_angle", "corner angle (°)", &["corner_angle_2", "corner_angle_1"]),
+        ("energy", &energy, &["kinetic_energy", "grid_kinetic_energy", "strain_energy"]),
+        ("runout", "relative runout (L − l₀)/l₀ (–)", &["runout_right", "runout_left"]),
         ("heights", "height (m)", &["max_height", "corner_height_1", "corner_height_2"]),
     ];
+    let labels = run_labels(runs);
     for (name, ylabel, cols) in groups {
         let mut cs = Vec::new();
         for (ri, run) in runs.iter().enumerate() {
             let x = run.series.column("T").or_else(|| run.series.column("time")).unwrap_or_default();
             for (ci, col) in cols.iter().enumerate() {
                 if let Some(y) = run.series.column(col) {
-                    cs.push(Curve {
-                        name: format!("{} {col}", run.label),
-                        points: x.iter().cloned().zip(y).collect(),
-                        colour: ri,
-                        dashed: ci > 0,
-                    });
+                    let what = column_words(col);
+                    let name = if runs.len() == 1 { what.to_string() } else { format!("{}: {what}", labels[ri]) };
+                    // One run: a colour per column. Several: a colour per run, its second and
+                    // third columns dashed.
+                    let (colour, dashed) = if runs.len() == 1 { (ci, false) } else { (ri, ci > 0) };
+                    cs.push(Curve::line(name, x.iter().cloned().zip(y).collect(), colour, dashed));
                 }
             }
         }
         if cs.is_empty() {
             continue;
         }
-        let path = out.join(format!("{name}.png"));
-        curves(&path, &format!("{ylabel} against {}", runs[0].clock_name()), runs[0].clock_name(), ylabel, &cs, &[])?;
-        written.push(path);
+        let quantity = ylabel.split(" (").next().unwrap_or(ylabel);
+        let fig = Curves {
+            title: format!("{quantity} against {}", runs[0].clock_name()),
+            xlabel: runs[0].clock_axis().into(),
+            ylabel: ylabel.to_string(),
+            curves: cs,
+            references: Vec::new(),
+        };
+        written.extend(save(&fig, &out.join(name))?);
     }
     Ok(written)
 }
@@ -238,6 +289,23 @@ pub fn runout_law(a: f64) -> f64 {
     if a <= 2.3 { 1.2 * a } else { 1.9 * a.powf(2.0 / 3.0) }
 }
 
+/// The ranges of a over which [`runout_law`]'s pieces hold.
+pub const RUNOUT_LAW_PIECES: [(f64, f64); 2] = [(0.0, 2.3), (2.3, f64::INFINITY)];
+
+/// The ranges of a over which [`height_law`]'s pieces hold.
+pub const HEIGHT_LAW_PIECES: [(f64, f64); 2] = [(0.0, 0.7), (0.7, f64::INFINITY)];
+
+/// Sample points (a values) of each piece `(lo, hi)` clipped to `range`: 40 per piece, its
+/// ends included, one segment per piece that meets the range.
+pub fn law_segments(pieces: &[(f64, f64)], range: (f64, f64)) -> Vec<Vec<f64>> {
+    pieces
+        .iter()
+        .map(|&(lo, hi)| (lo.max(range.0), hi.min(range.1)))
+        .filter(|(lo, hi)| hi > lo)
+        .map(|(lo, hi)| (0..=40).map(|k| lo + (hi - lo) * k as f64 / 40.0).collect())
+        .collect()
+}
+
 /// (low, high) of the final-height law: H_f/l₀ ≈ a for a ≲ 0.7, a^(1/3) … a^0.4 above.
 pub fn height_law(a: f64) -> (f64, f64) {
     if a <= 0.7 { (a, a) } else { (a.powf(1.0 / 3.0), a.powf(0.4)) }
@@ -257,6 +325,8 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         runs.sort_by(|p, q| a(p).total_cmp(&a(q)));
     }
     let label = |r: &RunOutput| format!("{} ({})", r.dir.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default(), r.label);
+    let refs: Vec<&RunOutput> = runs.iter().collect();
+    let names = run_labels(&refs);
     let mut written = Vec::new();
 
     if !opts.table_only {
@@ -265,30 +335,20 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         let snaps: Vec<Vec<(f64, Snapshot)>> = runs.iter().map(|r| r.pick(&want)).collect::<Result<_, _>>()?;
         let all: Vec<&Snapshot> = snaps.iter().flatten().map(|s| &s.1).collect();
         let (xr, yr) = frame(&all);
-        for (field, flabel) in FIELDS {
-            let c = Colouring { field: field.into(), label: flabel.into(), range: field_range(&all, field) };
+        for (field, flabel, scale) in FIELDS {
+            let colouring = Colouring { field: field.into(), label: flabel.into(), range: field_range(&all, field, scale), scale };
             let panels: Vec<Vec<Panel<'_>>> = runs
                 .iter()
                 .zip(&snaps)
-                .map(|(r, row)| {
-                    row.iter()
-                        .map(|(clk, s)| Panel { snapshot: s, caption: format!("{} — {} = {clk:.2}", r.label, r.clock_name()) })
-                        .collect()
+                .zip(&names)
+                .map(|((r, row), name)| {
+                    row.iter().map(|(clk, s)| Panel { snapshot: s, caption: format!("{name} — {} = {clk:.2}", r.clock_name()) }).collect()
                 })
                 .collect();
-            let path = out.join(format!("configurations_{field}.png"));
-            configurations(
-                &path,
-                &format!("Configurations coloured by {flabel} (rows: runs; columns: {})", runs[0].clock_name()),
-                &panels,
-                &c,
-                xr,
-                yr,
-            )?;
-            written.push(path);
+            let title = format!("Configurations coloured by {flabel} (rows: runs; columns: {})", runs[0].clock_name());
+            written.extend(save(&Configurations { title, panels, colouring, xr, yr }, &out.join(format!("configurations_{field}")))?);
         }
     }
-    let refs: Vec<&RunOutput> = runs.iter().collect();
     written.extend(plot_curves(&refs, out)?);
 
     // The table.
@@ -369,32 +429,75 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         }
     }
     if opts.laws && !law_points.is_empty() {
-        // A law drawn as a dashed curve over a = 0.05 … 3.
-        let law = |name: &str, colour: usize, f: &dyn Fn(f64) -> f64| Curve {
+        // Each law drawn over its own range of a, piece by piece (the laws jump where their
+        // pieces meet), over the studied range of a.
+        let a_runs = law_points.iter().flat_map(|e| e.1.iter().map(|p| p.0));
+        let (a_lo, a_hi) = a_runs.fold((0.05f64, 3.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
+        let law = |name: &str, colour: usize, pieces: &[(f64, f64)], f: &dyn Fn(f64) -> f64| Curve {
             name: name.into(),
-            points: (1..=60).map(|k| 0.05 * k as f64).map(|a| (a, f(a))).collect(),
+            segments: law_segments(pieces, (a_lo, a_hi)).into_iter().map(|seg| seg.into_iter().map(|a| (a, f(a))).collect()).collect(),
             colour,
             dashed: true,
+            markers: false,
         };
-        let mut cs = vec![law("experiments (Lajeunesse et al. 2005)", 5, &runout_law)];
+        let talus = |i: usize, name: &str, points: &[(f64, f64)]| Curve {
+            name: format!("talus {name}"),
+            segments: vec![points.to_vec()],
+            colour: i,
+            dashed: false,
+            markers: true,
+        };
+        let mut cs = vec![law("experiments: 1.2 a (a ≤ 2.3), 1.9 a^(2/3) (a > 2.3)", 5, &RUNOUT_LAW_PIECES, &runout_law)];
         for (i, (name, ro, _)) in law_points.iter().enumerate() {
-            cs.push(Curve { name: format!("talus {name}"), points: ro.clone(), colour: i, dashed: false });
+            cs.push(talus(i, name, ro));
         }
-        let path = out.join("runout_vs_a.png");
-        curves(&path, "Relative runout against aspect ratio", "a = h₀/l₀", "(L_f − l₀)/l₀", &cs, &[])?;
-        written.push(path);
-        let mut hs =
-            vec![law("experiments, low (a^1/3)", 5, &|a| height_law(a).0), law("experiments, high (a^0.4)", 4, &|a| height_law(a).1)];
+        let fig = Curves {
+            title: "Relative runout against aspect ratio".into(),
+            xlabel: "a = h₀/l₀ (–)".into(),
+            ylabel: "(L_f − l₀)/l₀ (–)".into(),
+            curves: cs,
+            references: Vec::new(),
+        };
+        written.extend(save(&fig, &out.join("runout_vs_a"))?);
+        let mut hs = vec![
+            law("experiments: a (a ≤ 0.7)", 5, &HEIGHT_LAW_PIECES[..1], &|a| height_law(a).0),
+            law("experiments, low: a^(1/3) (a > 0.7)", 5, &HEIGHT_LAW_PIECES[1..], &|a| height_law(a).0),
+            law("experiments, high: a^0.4 (a > 0.7)", 4, &HEIGHT_LAW_PIECES[1..], &|a| height_law(a).1),
+        ];
         for (i, (name, _, h)) in law_points.iter().enumerate() {
-            hs.push(Curve { name: format!("talus {name}"), points: h.clone(), colour: i, dashed: false });
+            hs.push(talus(i, name, h));
         }
-        let path = out.join("height_vs_a.png");
-        curves(&path, "Final height against aspect ratio", "a = h₀/l₀", "H_f/l₀", &hs, &[])?;
-        written.push(path);
+        let fig = Curves {
+            title: "Final height against aspect ratio".into(),
+            xlabel: "a = h₀/l₀ (–)".into(),
+            ylabel: "H_f/l₀ (–)".into(),
+            curves: hs,
+            references: Vec::new(),
+        };
+        written.extend(save(&fig, &out.join("height_vs_a"))?);
     }
     let path = out.join("table.md");
     std::fs::write(&path, &md).map_err(|e| format!("{}: {e}", path.display()))?;
     print!("{md}");
     written.push(path);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn laws_are_drawn_piece_by_piece() {
+        // The runout law jumps at a = 2.3 (2.76 below, 3.31 above): two segments, each on its
+        // own side, ends included.
+        let segs = law_segments(&RUNOUT_LAW_PIECES, (0.05, 3.0));
+        assert_eq!(segs.len(), 2);
+        assert!(segs[0].iter().all(|&a| (0.05..=2.3).contains(&a)) && *segs[0].last().unwrap() == 2.3);
+        assert!(segs[1].iter().all(|&a| (2.3..=3.0).contains(&a)) && segs[1][0] == 2.3);
+        assert!(runout_law(2.3 + 1e-9) - runout_law(2.3) > 0.5, "the law is continuous: no need for pieces");
+        // A study inside one piece draws that piece only.
+        assert_eq!(law_segments(&HEIGHT_LAW_PIECES, (1.0, 3.0)).len(), 1);
+        assert_eq!(law_segments(&HEIGHT_LAW_PIECES, (0.05, 3.0)).len(), 2);
+    }
 }

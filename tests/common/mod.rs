@@ -47,3 +47,44 @@ pub fn constrain<const D: usize>(model: &mut Model<D>, sides: &[(&str, SideCondi
 pub fn orders(errors: &[f64]) -> Vec<f64> {
     errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
 }
+
+/// A small sand column on 0.02 m triangles, run to rest at Δt = 4e-3 s with at most four Newton
+/// iterations per step: both formulations cut the step tens of times on the way (about 2 s).
+pub const SMALL_COLUMN: &str = r#"
+title = "small column"
+[grid]
+min = [-0.3, 0.0]
+max = [0.3, 0.12]
+cell_size = 0.02
+element = "triangle"
+diagonal = "alternate"
+[boundary]
+bottom = "fixed"
+left = "slip"
+right = "slip"
+[materials.sand]
+model = "drucker_prager"
+density = 2200.0
+youngs_modulus = 200e3
+poisson_ratio = 0.29
+friction_coefficient = 0.633
+[[bodies]]
+shape = "rectangle"
+material = "sand"
+min = [-0.06, 0.0]
+max = [0.06, 0.1]
+points_per_cell = 3
+[solver]
+dt = 4e-3
+max_iterations = 4
+end_time = 1.0
+[output]
+every = 0.01
+[scales]
+length = 0.06
+height = 0.1
+[column]
+left_edge = -0.06
+right_edge = 0.06
+rest_fraction = 1e-3
+"#;

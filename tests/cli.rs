@@ -1,0 +1,119 @@
+//! The command line's bad-input corpus: every flag given a value it cannot take gets a clear
+//! error naming the flag (or file) and the value — never a panic, an abort or a table of NaN —
+//! and leaves no output folder behind. And what `--help` shows as a default, the flag accepts.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn talus(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_talus")).args(args).output().expect("running talus")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("talus-cli-{}", std::process::id())).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+/// `args` fails with an error line holding every one of `parts`, and no panic.
+fn refused(args: &[&str], parts: &[&str]) {
+    let o = talus(args);
+    let all = text(&o);
+    assert!(!o.status.success(), "{args:?} was accepted:\n{all}");
+    // 1: talus' own errors, 2: clap's; a panic exits 101, an abort dies by a signal.
+    assert!(matches!(o.status.code(), Some(1 | 2)), "{args:?}: exit {:?}\n{all}", o.status.code());
+    assert!(!all.contains("panicked"), "{args:?}:\n{all}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err.lines().find(|l| l.starts_with("error:")).unwrap_or_else(|| panic!("{args:?}: no error line:\n{all}"));
+    for p in parts {
+        assert!(line.contains(p), "{args:?}: '{line}' does not name '{p}'");
+    }
+}
+
+#[test]
+fn bad_flags_are_refused_by_name() {
+    let root = tmp("bad");
+    std::fs::create_dir_all(&root).unwrap();
+    let case = root.join("column.toml");
+    std::fs::write(&case, common::SMALL_COLUMN).unwrap();
+    let case = case.to_str().unwrap();
+    let out = root.join("out");
+    let out = out.to_str().unwrap();
+    let missing = root.join("none.toml");
+    let missing = missing.to_str().unwrap();
+    let garbage = root.join("garbage.toml");
+    std::fs::write(&garbage, [0xffu8, 0xfe, 0x00, 0x80]).unwrap();
+    let garbage = garbage.to_str().unwrap();
+
+    let corpus: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (vec!["run", case, "--out", out, "--threads", "0"], vec!["--threads", "'0'"]),
+        (vec!["run", case, "--out", out, "--threads", "100000"], vec!["--threads 100000", "cores"]),
+        (vec!["run", case, "--out", out, "--threads", "two"], vec!["--threads", "'two'"]),
+        (vec!["run", case, "--out", out, "--until", "nan"], vec!["--until", "NaN"]),
+        (vec!["run", case, "--out", out, "--until", "-1"], vec!["--until -1"]),
+        (vec!["run", case, "--out", out, "--until", "inf"], vec!["--until inf"]),
+        (vec!["run", case, "--out", out, "--set", "solver.dt"], vec!["--set", "solver.dt"]),
+        (vec!["run", case, "--out", out, "--set", "nope.key=1"], vec![case, "nope"]),
+        (vec!["run", case, "--out", out, "--set", "solver.dt=abc"], vec![case, "solver.dt", "abc"]),
+        (vec!["run", case, "--out", out, "--resume"], vec![out, "no checkpoint"]),
+        (vec!["run", case, "--out", out, "--resume", "--overwrite"], vec!["--resume", "--overwrite"]),
+        (vec!["run", missing], vec![missing, "cannot read"]),
+        (vec!["run", root.to_str().unwrap(), "--out", out], vec![root.to_str().unwrap(), "cannot read"]),
+        (vec!["check", garbage], vec![garbage, "UTF-8"]),
+        (vec!["check", "/dev/null"], vec!["/dev/null", "grid"]),
+        (vec!["plot", missing], vec![missing]),
+        (vec!["plot", out, "--at", "nan"], vec!["--at", "NaN"]),
+        (vec!["plot", out, "--at", "-1"], vec!["--at", "-1"]),
+        (vec!["plot", out, "--at", "0,,1"], vec!["--at", "''"]),
+        (vec!["plot", out, "--at", "0;0.2"], vec!["--at", "'0;0.2'"]),
+        (vec!["compare", missing], vec![missing]),
+        (vec!["compare", out, "--at", "x"], vec!["--at", "'x'"]),
+        (vec!["bench", "--dim", "4"], vec!["--dim 4"]),
+        (vec!["bench", "--sizes", "0"], vec!["--sizes 0"]),
+        (vec!["bench", "--sizes", "100000"], vec!["--sizes 100000", "free"]),
+        (vec!["bench", "--dim", "3", "--sizes", "5000"], vec!["--sizes 5000", "free"]),
+        (vec!["bench", "--steps", "0"], vec!["--steps 0"]),
+        (vec!["bench", "--solvers", "lu"], vec!["--solvers lu"]),
+        (vec!["bench", "--dt", "0"], vec!["--dt", "'0'"]),
+        (vec!["bench", "--dt", "nan"], vec!["--dt", "'nan'"]),
+        (vec!["bench", "--dt", "-1e-3"], vec!["--dt", "-1e-3"]),
+    ];
+    for (args, parts) in &corpus {
+        refused(args, parts);
+    }
+    // None of them started a run.
+    assert!(!Path::new(out).exists(), "a refused run left {out}");
+    println!("{} bad command lines refused by name", corpus.len());
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// The default `--help` shows for a list flag, given back to the flag, is accepted.
+#[test]
+fn help_defaults_are_accepted() {
+    let root = tmp("help");
+    std::fs::create_dir_all(&root).unwrap();
+    let case = root.join("column.toml");
+    std::fs::write(&case, common::SMALL_COLUMN).unwrap();
+    let out = root.join("out");
+    let o = talus(&["run", case.to_str().unwrap(), "--out", out.to_str().unwrap(), "--until", "0.05", "-q"]);
+    assert!(o.status.success(), "{}", text(&o));
+    for (sub, flag) in [("plot", "--at"), ("compare", "--at")] {
+        let help = text(&talus(&[sub, "--help"]));
+        let line = help.lines().find(|l| l.trim_start().starts_with(flag)).unwrap_or_else(|| panic!("{sub} --help: no {flag}"));
+        let shown = line.split("[default: ").nth(1).and_then(|r| r.split(']').next()).unwrap_or_else(|| panic!("{line}"));
+        let mut args = vec![sub, out.to_str().unwrap(), flag, shown];
+        let cmp = root.join("compare");
+        if sub == "compare" {
+            args.extend(["--out", cmp.to_str().unwrap()]);
+        }
+        let o = talus(&args);
+        assert!(o.status.success(), "{sub} {flag} {shown} (the help's default) refused:\n{}", text(&o));
+    }
+    std::fs::remove_dir_all(&root).ok();
+}
