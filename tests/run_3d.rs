@@ -41,7 +41,7 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 fn piece(path: &Path) -> vtkio::model::UnstructuredGridPiece {
-    let v = vtkio::Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let v = talus::output::vtk_encoding::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let DataSet::UnstructuredGrid { pieces, .. } = v.data else { panic!("not an unstructured grid") };
     let Piece::Inline(p) = pieces.into_iter().next().unwrap() else { panic!("not inline") };
     *p

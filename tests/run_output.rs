@@ -52,7 +52,7 @@ fn a_run_writes_paraview_files_a_time_series_and_a_summary() {
     assert!(s.finished && s.steps == 20);
     // Five snapshots (t = 0 and every 0.01 s), each a readable VTU with every point and field.
     for k in 0..5 {
-        let v = vtkio::Vtk::import(dir.join(format!("particles_{k:05}.vtu"))).expect("VTU reads back");
+        let v = talus::output::vtk_encoding::import(&dir.join(format!("particles_{k:05}.vtu"))).expect("VTU reads back");
         let vtkio::model::DataSet::UnstructuredGrid { pieces, .. } = v.data else { panic!("not an unstructured grid") };
         let vtkio::model::Piece::Inline(p) = &pieces[0] else { panic!("not inline") };
         assert_eq!(p.num_points(), s.particles);
@@ -126,7 +126,7 @@ fn a_step_that_keeps_failing_stops_the_run_and_keeps_the_output() {
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["finished"], false);
     assert!(summary["error"].as_str().unwrap().contains("Newton"));
-    assert!(vtkio::Vtk::import(dir.join("particles_00000.vtu")).is_ok());
+    assert!(talus::output::vtk_encoding::import(&dir.join("particles_00000.vtu")).is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }
 

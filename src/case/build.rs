@@ -385,7 +385,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             c.require(false, key, &names[k], "names a field twice")?;
         }
     }
-    let snapshots = SnapshotFormat { precision: s.output.precision, particle_fields, grid_fields: s.output.grid_fields.clone() };
+    let snapshots = SnapshotFormat {
+        precision: s.output.precision,
+        compression: s.output.compression,
+        particle_fields,
+        grid_fields: s.output.grid_fields.clone(),
+    };
     let scales = match &s.scales {
         Some(sc) => {
             c.positive("scales.length", sc.length)?;

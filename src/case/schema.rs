@@ -5,6 +5,7 @@
 use crate::grid::Diagonal;
 use crate::linalg::LinearSolverKind;
 use crate::model::SideCondition;
+use crate::output::vtk_encoding::Compression;
 use crate::output::vtu::{GridField, ParticleField, Precision};
 use crate::step::{Formulation, PppIntegration, StepSettings};
 use serde::{Deserialize, Serialize};
@@ -318,6 +319,9 @@ pub struct OutputSpec {
     /// Floating-point values in the VTU files: "single" (Float32) or "double".
     #[serde(default)]
     pub precision: Precision,
+    /// Compressor of the VTU arrays: "lzma" (smallest; ParaView ≥ 5.5) or "zlib" (ParaView ≥ 5.0).
+    #[serde(default)]
+    pub compression: Compression,
     /// Particle fields of the snapshots; default: all.
     #[serde(default)]
     pub particle_fields: Option<Vec<ParticleField>>,
@@ -328,7 +332,15 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { every: None, vtu: true, checkpoint: true, precision: Precision::default(), particle_fields: None, grid_fields: Vec::new() }
+        Self {
+            every: None,
+            vtu: true,
+            checkpoint: true,
+            precision: Precision::default(),
+            compression: Compression::default(),
+            particle_fields: None,
+            grid_fields: Vec::new(),
+        }
     }
 }
 

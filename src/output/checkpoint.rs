@@ -8,13 +8,15 @@
 //! counter it came to rest 0.004 s later; without Newton's force scale or the mixed pressures'
 //! warm start the iterates differ in the last bits and the flow amplifies them.
 //!
-//! Layout (little endian): magic `TALUSCK4`, payload length (u64), CRC-32 of the payload (u64),
-//! then the payload: dimension D, case fingerprint, the simulation state, the progress, the
+//! Layout (little endian): magic `TALUSCK5`, stored length (u64), CRC-32 of the stored bytes
+//! (u64), payload length (u64), then the stored bytes: the payload, zlib-compressed at level 1
+//! (2.4 MB → 1.0 MB for the quick column's 7,200 points, in about 0.05 s). The payload: dimension D, case fingerprint, the simulation state, the progress, the
 //! particles (D-vectors as D f64, 3×3 tensors as 9 f64), the output index as JSON; every
 //! variable-length part is length-prefixed. A flipped byte fails the checksum; a time or Δt that
 //! is not finite, a material or body index out of range fail the checks of the reader
-//! ([`read`]) and of the run ([`Checkpoint::check`]). Checkpoints of earlier versions (1–3) held
-//! too little to resume exactly and are refused with a message saying so.
+//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 4 checkpoints (the same payload,
+//! uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
+//! message saying so.
 
 use super::atomic::write_atomic;
 use crate::material::History;
@@ -24,7 +26,9 @@ use crate::step::{PhaseTimes, StepperState};
 use crate::tensor::Mat3;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK4";
+const MAGIC: &[u8; 8] = b"TALUSCK5";
+/// The previous layout: no payload-length field, the payload stored uncompressed.
+const MAGIC_V4: &[u8; 8] = b"TALUSCK4";
 
 /// What the run driver keeps between snapshots.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -269,11 +273,18 @@ pub fn write<const D: usize>(
     write_progress(&mut w, progress);
     write_particles(&mut w, particles);
     w.bytes(output_state.as_bytes());
-    let mut file = Vec::with_capacity(w.0.len() + 24);
+    let stored = {
+        use std::io::Write;
+        let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(w.0.len() / 2), flate2::Compression::new(1));
+        e.write_all(&w.0)?;
+        e.finish()?
+    };
+    let mut file = Vec::with_capacity(stored.len() + 32);
     file.extend_from_slice(MAGIC);
+    file.extend_from_slice(&(stored.len() as u64).to_le_bytes());
+    file.extend_from_slice(&(crc32fast::hash(&stored) as u64).to_le_bytes());
     file.extend_from_slice(&(w.0.len() as u64).to_le_bytes());
-    file.extend_from_slice(&(crc32fast::hash(&w.0) as u64).to_le_bytes());
-    file.extend_from_slice(&w.0);
+    file.extend_from_slice(&stored);
     write_atomic(path, &file)
 }
 
@@ -286,7 +297,7 @@ pub fn read<const D: usize>(path: &Path) -> Result<Checkpoint<D>, String> {
 fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
     let mut r = R(bytes, 0);
     let magic = r.take(8).map_err(|_| "not a talus checkpoint (too short)")?;
-    if magic != MAGIC {
+    if magic != MAGIC && magic != MAGIC_V4 {
         return Err(if magic.starts_with(b"TALUSCK") {
             "a checkpoint of an earlier talus version, which did not keep the whole state of the run; \
              it cannot resume exactly: rerun without --resume"
@@ -295,15 +306,33 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
             "not a talus checkpoint".into()
         });
     }
+    let compressed = magic == MAGIC;
     let len = r.u()? as usize;
     let crc = r.u()?;
-    let payload = &bytes[r.1..];
-    if payload.len() != len {
-        return Err(format!("is truncated or padded: {} payload bytes, the header says {len}", payload.len()));
+    let payload_len = if compressed { r.u()? as usize } else { len };
+    let stored = &bytes[r.1..];
+    if stored.len() != len {
+        return Err(format!("is truncated or padded: {} stored bytes, the header says {len}", stored.len()));
     }
-    if crc32fast::hash(payload) as u64 != crc {
+    if crc32fast::hash(stored) as u64 != crc {
         return Err("is corrupt (its checksum does not match)".into());
     }
+    let inflated;
+    let payload = if compressed {
+        use std::io::Read;
+        let mut out = Vec::with_capacity(payload_len.min(1 << 30));
+        flate2::read::ZlibDecoder::new(stored)
+            .take(payload_len as u64 + 1)
+            .read_to_end(&mut out)
+            .map_err(|e| format!("is corrupt (it does not inflate: {e})"))?;
+        if out.len() != payload_len {
+            return Err(format!("is corrupt ({} payload bytes, the header says {payload_len})", out.len()));
+        }
+        inflated = out;
+        &inflated[..]
+    } else {
+        stored
+    };
     let mut r = R(payload, 0);
     let dim = r.u()? as usize;
     if dim != D {
@@ -357,6 +386,21 @@ mod tests {
         let ck = sample();
         assert_eq!(parse::<3>(&bytes(&ck)).unwrap(), ck);
         assert!(parse::<2>(&bytes(&ck)).unwrap_err().contains("3D checkpoint"));
+    }
+
+    #[test]
+    fn a_version_4_checkpoint_still_resumes() {
+        // Version 4: the same payload, stored uncompressed, without the payload-length field.
+        use std::io::Read;
+        let v5 = bytes(&sample());
+        let mut payload = Vec::new();
+        flate2::read::ZlibDecoder::new(&v5[32..]).read_to_end(&mut payload).unwrap();
+        let mut v4 = MAGIC_V4.to_vec();
+        v4.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        v4.extend_from_slice(&(crc32fast::hash(&payload) as u64).to_le_bytes());
+        v4.extend_from_slice(&payload);
+        assert_eq!(parse::<3>(&v4).unwrap(), sample());
+        assert!(v5.len() < v4.len(), "compression made it larger: {} against {}", v5.len(), v4.len());
     }
 
     #[test]

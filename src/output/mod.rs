@@ -8,6 +8,7 @@ pub mod atomic;
 pub mod checkpoint;
 pub mod folder;
 pub mod read;
+pub mod vtk_encoding;
 pub mod vtu;
 
 use atomic::write_atomic;

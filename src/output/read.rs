@@ -19,7 +19,7 @@ pub struct Snapshot {
 }
 
 pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
-    let v = vtkio::Vtk::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let v = super::vtk_encoding::import(path)?;
     let DataSet::UnstructuredGrid { pieces, .. } = v.data else {
         return Err(format!("{}: not an unstructured grid", path.display()));
     };

@@ -1,11 +1,8 @@
 //! ParaView output: particles as VTU point clouds (one vertex cell per point), the background
 //! grid as a VTU mesh, and PVD collections that index the snapshots in time.
 //!
-//! Files are VTK XML (vtkio's model and writer), binary, zlib-compressed: VTK's
-//! `vtkZLibDataCompressor` layout with 64-bit headers, read by ParaView ≥ 5.0 and VTK ≥ 6.
-//! vtkio's own compressing encoder feeds the compressor one value at a time (0.3 s per MB, a
-//! third of a quick run's time); so vtkio writes the arrays uncompressed and [`compress`] packs
-//! each into VTK's 32 KiB blocks with flate2, one block per call. Float32
+//! Files are VTK XML (vtkio's model and writer), their arrays compressed in the raw appended
+//! section ([`super::vtk_encoding`]: LZMA by default, zlib for older readers). Float32
 //! by default (`output.precision = "double"` for Float64), and carry their simulated time as the
 //! `TimeValue` field that ParaView shows. The grid's mesh does not change during a run: it is
 //! written once (`grid.vtu`, with the fixity); nodal fields, when a case asks for them, go into
@@ -18,13 +15,11 @@
 //! active flag and (mixed formulation) the nodal pressure p = −π/J̄ ≈ −π (compression positive).
 
 use super::atomic::write_atomic;
+use super::vtk_encoding::{Compression, encode};
 use crate::model::Model;
 use crate::particles::Particles;
 use crate::tensor::{Mat3, dev, norm};
-use base64::Engine;
-use base64::engine::general_purpose::STANDARD as BASE64;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::Path;
 use vtkio::model::*;
 use vtkio::xml::Compressor;
@@ -93,6 +88,7 @@ pub enum GridField {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SnapshotFormat {
     pub precision: Precision,
+    pub compression: Compression,
     pub particle_fields: Vec<ParticleField>,
     /// Empty: the grid is written once, without nodal fields.
     pub grid_fields: Vec<GridField>,
@@ -100,63 +96,13 @@ pub struct SnapshotFormat {
 
 impl Default for SnapshotFormat {
     fn default() -> Self {
-        Self { precision: Precision::Single, particle_fields: ParticleField::ALL.to_vec(), grid_fields: Vec::new() }
+        Self {
+            precision: Precision::Single,
+            compression: Compression::Lzma,
+            particle_fields: ParticleField::ALL.to_vec(),
+            grid_fields: Vec::new(),
+        }
     }
-}
-
-/// zlib level: 6 (zlib's default) writes the quick column's snapshots within a few per cent of
-/// level 9's size at a fraction of its time.
-const ZLIB_LEVEL: u32 = 6;
-
-/// Uncompressed bytes per block (VTK's default).
-const BLOCK: usize = 1 << 15;
-
-/// One array's bytes in VTK's compressed layout, base64-encoded as VTK writes it: the header
-/// [number of blocks, block size, size of the last block, compressed size of each block] as
-/// u64, encoded on its own, then the compressed blocks. An array of a whole number of blocks
-/// gets an empty last block (last size 0): vtkio reads that size literally, VTK reads 0 as "the
-/// last block is full" and never reaches the empty block, so both read the array.
-fn zlib_blocks(raw: &[u8]) -> std::io::Result<String> {
-    let mut blocks: Vec<&[u8]> = raw.chunks(BLOCK).collect();
-    if raw.len().is_multiple_of(BLOCK) {
-        blocks.push(&[]);
-    }
-    let mut packed = Vec::with_capacity(blocks.len());
-    for b in &blocks {
-        let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(b.len() / 2), flate2::Compression::new(ZLIB_LEVEL));
-        e.write_all(b)?;
-        packed.push(e.finish()?);
-    }
-    let mut header: Vec<u8> = Vec::with_capacity(8 * (3 + blocks.len()));
-    let last = raw.len() % BLOCK;
-    for v in [blocks.len(), BLOCK, last].into_iter().chain(packed.iter().map(|p| p.len())) {
-        header.extend_from_slice(&(v as u64).to_le_bytes());
-    }
-    let mut s = BASE64.encode(&header);
-    BASE64.encode_string(packed.concat(), &mut s);
-    Ok(s)
-}
-
-/// Compress every binary array of an uncompressed VTK XML file written by vtkio (whose arrays
-/// are base64 of a u64 byte count and the bytes) and declare the compressor.
-fn compress(xml: &str) -> std::io::Result<String> {
-    let bad = |what: &str| std::io::Error::other(format!("VTU encoding failed: {what}"));
-    let head = "header_type=\"UInt64\"";
-    let at = xml.find(head).ok_or_else(|| bad("no 64-bit header type"))? + head.len();
-    let mut out = String::with_capacity(xml.len() / 2);
-    out.push_str(&xml[..at]);
-    out.push_str(" compressor=\"vtkZLibDataCompressor\"");
-    let mut rest = &xml[at..];
-    while let Some(i) = rest.find("format=\"binary\"") {
-        let open = i + rest[i..].find('>').ok_or_else(|| bad("unclosed DataArray"))? + 1;
-        let close = open + rest[open..].find("</DataArray>").ok_or_else(|| bad("unclosed DataArray"))?;
-        let raw = BASE64.decode(rest[open..close].trim()).map_err(|e| bad(&e.to_string()))?;
-        out.push_str(&rest[..open]);
-        out.push_str(&zlib_blocks(raw.get(8..).ok_or_else(|| bad("short array"))?)?);
-        rest = &rest[close..];
-    }
-    out.push_str(rest);
-    Ok(out)
 }
 
 fn floats(values: Vec<f64>, precision: Precision) -> IOBuffer {
@@ -176,7 +122,7 @@ fn tensor(m: &Mat3) -> [f64; 9] {
 }
 
 /// Encode `piece` and write it to `path`, with the simulated `time` as its `TimeValue`.
-fn write(path: &Path, piece: UnstructuredGridPiece, time: Option<f64>) -> std::io::Result<()> {
+fn write(path: &Path, piece: UnstructuredGridPiece, time: Option<f64>, compression: Compression) -> std::io::Result<()> {
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
         title: String::new(),
@@ -188,7 +134,7 @@ fn write(path: &Path, piece: UnstructuredGridPiece, time: Option<f64>) -> std::i
     let file = vtk.try_into_xml_format(Compressor::None, 0).map_err(|e| failed(&e))?;
     let mut bytes = Vec::new();
     file.write(&mut bytes).map_err(|e| failed(&e))?;
-    let mut text = compress(std::str::from_utf8(&bytes).map_err(|e| failed(&e))?)?;
+    let mut text = String::from_utf8(bytes).map_err(|e| failed(&e))?;
     if let Some(t) = time {
         // vtkio has no dataset field data: the TimeValue array goes in before the piece, where
         // VTK's reader looks for it.
@@ -198,7 +144,7 @@ fn write(path: &Path, piece: UnstructuredGridPiece, time: Option<f64>) -> std::i
         );
         text.insert_str(at, &field);
     }
-    write_atomic(path, text.as_bytes())
+    write_atomic(path, &encode(&text, compression)?)
 }
 
 /// Write the particles of `p` at simulated `time` to `path`.
@@ -234,7 +180,7 @@ pub fn write_particles<const D: usize>(path: &Path, p: &Particles<D>, time: f64,
         })
         .collect();
     let piece = UnstructuredGridPiece { points: fl(vec3(&p.x)), cells, data: Attributes { point, cell: vec![] } };
-    write(path, piece, Some(time))
+    write(path, piece, Some(time), format.compression)
 }
 
 /// Nodal fields of a grid snapshot.
@@ -288,7 +234,7 @@ pub fn write_grid<const D: usize>(
         }
     }
     let piece = UnstructuredGridPiece { points: fl(vec3(&mesh.nodes)), cells, data: Attributes { point, cell: vec![] } };
-    write(path, piece, time)
+    write(path, piece, time, format.compression)
 }
 
 /// A PVD collection: (time, file name relative to the PVD).
@@ -309,7 +255,7 @@ mod tests {
     use crate::particles::Particles;
 
     fn read(path: &Path) -> UnstructuredGridPiece {
-        let v = vtkio::Vtk::import(path).expect("vtkio reads the file");
+        let v = super::super::vtk_encoding::import(path).expect("talus reads the file back");
         let DataSet::UnstructuredGrid { pieces, .. } = v.data else { panic!("not an unstructured grid") };
         let Some(Piece::Inline(p)) = pieces.into_iter().next() else { panic!("no inline piece") };
         *p
@@ -340,9 +286,11 @@ mod tests {
             let p = cloud(n);
             for precision in [Precision::Double, Precision::Single] {
                 let path = dir.join(format!("p{n}.vtu"));
-                write_particles(&path, &p, 0.125, &SnapshotFormat { precision, ..Default::default() }).unwrap();
-                let text = std::fs::read_to_string(&path).unwrap();
-                assert!(text.contains("compressor=\"vtkZLibDataCompressor\"") && text.contains("Name=\"TimeValue\""));
+                let compression = if n == 8192 { Compression::Zlib } else { Compression::Lzma };
+                write_particles(&path, &p, 0.125, &SnapshotFormat { precision, compression, ..Default::default() }).unwrap();
+                let text = String::from_utf8_lossy(&std::fs::read(&path).unwrap()).to_string();
+                let name = if compression == Compression::Zlib { "vtkZLibDataCompressor" } else { "vtkLZMADataCompressor" };
+                assert!(text.contains(&format!("compressor=\"{name}\"")) && text.contains("Name=\"TimeValue\""));
                 let back = read(&path);
                 let x: Vec<f64> = back.points.cast_into().unwrap();
                 let mass = field(&back, "mass");
@@ -357,6 +305,25 @@ mod tests {
                 assert_eq!(field(&back, "material"), p.material.iter().map(|&m| m as f64).collect::<Vec<_>>());
             }
         }
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn lzma_files_are_smaller_than_zlib_files_and_hold_the_same_values() {
+        let dir = std::env::temp_dir().join(format!("talus-vtu-lzma-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = cloud(20000);
+        let mut sizes = Vec::new();
+        let mut values = Vec::new();
+        for compression in [Compression::Lzma, Compression::Zlib] {
+            let path = dir.join(format!("{compression:?}.vtu"));
+            write_particles(&path, &p, 0.5, &SnapshotFormat { compression, ..Default::default() }).unwrap();
+            sizes.push(std::fs::metadata(&path).unwrap().len());
+            let back = read(&path);
+            values.push((field(&back, "velocity"), field(&back, "stress"), field(&back, "volume")));
+        }
+        assert!(values[0] == values[1], "the compressors changed the values");
+        assert!(sizes[0] < sizes[1], "LZMA {} bytes, zlib {}", sizes[0], sizes[1]);
         std::fs::remove_dir_all(&dir).ok();
     }
 

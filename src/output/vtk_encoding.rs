@@ -1,0 +1,272 @@
+//! How VTU arrays are stored: compressed, in the file's raw appended section.
+//!
+//! vtkio writes VTK XML with every array inline, base64 of a u64 byte count and the bytes,
+//! uncompressed (its compressing path feeds the compressor one value at a time: 0.3 s per MB).
+//! [`encode`] moves each array into an `<AppendedData encoding="raw">` section, compressed in
+//! VTK's block layout: at the array's offset, the header [number of blocks, block size, size of
+//! the last block (0: full), compressed size of each block] as u64, then the compressed blocks.
+//! That is what VTK's own writer does by default (`SetDataModeToAppended`, raw encoding), and it
+//! skips base64's third more bytes. Two compressors, as VTK names them:
+//!
+//! - `vtkLZMADataCompressor` (the default): one xz stream per 1 MiB block, LZMA2 at preset 0
+//!   with lc = 0, lp = 2, pb = 2 — literals coded by their position within 4-byte words, which
+//!   suits arrays of Float32 and Int32. On the quick column's snapshots it stores 0.67 of zlib's
+//!   bytes (xz's own measurements: preset 6 gains 3% more at 3.4× the time). Read by VTK ≥ 8.1
+//!   and ParaView ≥ 5.5.
+//! - `vtkZLibDataCompressor` (`output.compression = "zlib"`, for older readers): zlib level 6 in
+//!   VTK's 32 KiB blocks, read by every ParaView ≥ 5.0.
+//!
+//! Arrays are compressed in parallel (each on its own, so the file is the same for any thread
+//! count). [`decode`] turns such a file back into vtkio's uncompressed inline form so that vtkio
+//! (which reads LZMA only through a C library) parses it; files of the inline layout written by
+//! earlier talus versions pass through unchanged.
+
+use base64::Engine;
+use base64::engine::general_purpose::STANDARD as BASE64;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::io::{Read, Write};
+
+/// The compressor of the VTU arrays.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Compression {
+    /// LZMA (xz streams): the smallest files; ParaView ≥ 5.5.
+    #[default]
+    Lzma,
+    /// zlib: any ParaView ≥ 5.0.
+    Zlib,
+}
+
+impl Compression {
+    fn vtk_name(self) -> &'static str {
+        match self {
+            Self::Lzma => "vtkLZMADataCompressor",
+            Self::Zlib => "vtkZLibDataCompressor",
+        }
+    }
+
+    fn from_vtk_name(name: &str) -> Option<Self> {
+        [Self::Lzma, Self::Zlib].into_iter().find(|c| c.vtk_name() == name)
+    }
+
+    /// Uncompressed bytes per block.
+    fn block(self) -> usize {
+        match self {
+            Self::Lzma => 1 << 20,
+            Self::Zlib => 1 << 15,
+        }
+    }
+
+    fn pack(self, raw: &[u8]) -> std::io::Result<Vec<u8>> {
+        match self {
+            Self::Lzma => {
+                let mut o = lzma_rust2::XzOptions::with_preset(0);
+                (o.lzma_options.lc, o.lzma_options.lp, o.lzma_options.pb) = (0, 2, 2);
+                let mut w = lzma_rust2::XzWriter::new(Vec::with_capacity(raw.len() / 2), o)?;
+                w.write_all(raw)?;
+                w.finish()
+            }
+            Self::Zlib => {
+                let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(raw.len() / 2), flate2::Compression::new(6));
+                e.write_all(raw)?;
+                e.finish()
+            }
+        }
+    }
+
+    fn unpack(self, packed: &[u8], size: usize) -> std::io::Result<Vec<u8>> {
+        let mut out = Vec::with_capacity(size);
+        match self {
+            Self::Lzma => lzma_rust2::XzReader::new(packed, false).read_to_end(&mut out)?,
+            Self::Zlib => flate2::read::ZlibDecoder::new(packed).read_to_end(&mut out)?,
+        };
+        if out.len() != size {
+            return Err(std::io::Error::other(format!("a block holds {} bytes where its header says {size}", out.len())));
+        }
+        Ok(out)
+    }
+}
+
+fn bad(what: &str) -> std::io::Error {
+    std::io::Error::other(format!("VTU encoding failed: {what}"))
+}
+
+/// One array in VTK's compressed block layout: header, then blocks.
+fn blocks(raw: &[u8], c: Compression) -> std::io::Result<Vec<u8>> {
+    let packed: Vec<Vec<u8>> = raw.chunks(c.block()).map(|b| c.pack(b)).collect::<Result<_, _>>()?;
+    let mut out = Vec::with_capacity(8 * (3 + packed.len()) + packed.iter().map(Vec::len).sum::<usize>());
+    for v in [packed.len(), c.block(), raw.len() % c.block()].into_iter().chain(packed.iter().map(Vec::len)) {
+        out.extend_from_slice(&(v as u64).to_le_bytes());
+    }
+    for p in &packed {
+        out.extend_from_slice(p);
+    }
+    Ok(out)
+}
+
+/// vtkio's uncompressed inline XML → the appended, compressed file.
+pub fn encode(xml: &str, c: Compression) -> std::io::Result<Vec<u8>> {
+    let head = "header_type=\"UInt64\"";
+    let at = xml.find(head).ok_or_else(|| bad("no 64-bit header type"))? + head.len();
+    // The inline arrays: (start of the element's '>', end of its content), and the raw bytes.
+    let mut spans = Vec::new();
+    let mut from = at;
+    while let Some(i) = xml[from..].find("format=\"binary\"") {
+        let attr = from + i;
+        let open = attr + xml[attr..].find('>').ok_or_else(|| bad("unclosed DataArray"))?;
+        let close = open + xml[open..].find("</DataArray>").ok_or_else(|| bad("unclosed DataArray"))?;
+        spans.push((attr, open, close));
+        from = close;
+    }
+    let arrays: Vec<Vec<u8>> = spans
+        .par_iter()
+        .map(|&(_, open, close)| {
+            let raw = BASE64.decode(xml[open + 1..close].trim()).map_err(|e| bad(&e.to_string()))?;
+            blocks(raw.get(8..).ok_or_else(|| bad("short array"))?, c)
+        })
+        .collect::<Result<_, _>>()?;
+
+    let end = xml.rfind("</VTKFile>").ok_or_else(|| bad("no </VTKFile>"))?;
+    let mut out = Vec::with_capacity(xml.len() / 3);
+    out.extend_from_slice(&xml.as_bytes()[..at]);
+    out.extend_from_slice(format!(" compressor=\"{}\"", c.vtk_name()).as_bytes());
+    let (mut rest, mut offset) = (at, 0usize);
+    for (&(attr, open, close), a) in spans.iter().zip(&arrays) {
+        out.extend_from_slice(&xml.as_bytes()[rest..attr]);
+        out.extend_from_slice(format!("format=\"appended\" offset=\"{offset}\"").as_bytes());
+        out.extend_from_slice(&xml.as_bytes()[attr + "format=\"binary\"".len()..open]);
+        out.extend_from_slice(b"/>");
+        offset += a.len();
+        rest = close + "</DataArray>".len();
+    }
+    out.extend_from_slice(&xml.as_bytes()[rest..end]);
+    out.extend_from_slice(b"<AppendedData encoding=\"raw\">\n_");
+    for a in &arrays {
+        out.extend_from_slice(a);
+    }
+    out.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
+    Ok(out)
+}
+
+/// The value of attribute `name` in the tag text `tag`.
+fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+    let key = format!(" {name}=\"");
+    let at = tag.find(&key)? + key.len();
+    tag[at..].split('"').next()
+}
+
+/// A file written by [`encode`] → vtkio's uncompressed inline XML; other files unchanged.
+pub fn decode(bytes: &[u8]) -> std::io::Result<Vec<u8>> {
+    let Some(section) = bytes.windows(13).position(|w| w == b"<AppendedData") else {
+        return Ok(bytes.to_vec());
+    };
+    let xml = std::str::from_utf8(&bytes[..section]).map_err(|e| bad(&e.to_string()))?;
+    let underscore = section + bytes[section..].iter().position(|&b| b == b'_').ok_or_else(|| bad("no appended data"))?;
+    let data = &bytes[underscore + 1..];
+    let head = xml.find("<VTKFile").and_then(|i| xml[i..].find('>').map(|j| &xml[i..i + j])).ok_or_else(|| bad("no <VTKFile>"))?;
+    let c = attribute(head, "compressor").and_then(Compression::from_vtk_name).ok_or_else(|| bad("unknown compressor"))?;
+
+    let u64_at = |k: usize| -> std::io::Result<usize> {
+        let b = data.get(k..k + 8).ok_or_else(|| bad("appended data cut short"))?;
+        Ok(u64::from_le_bytes(b.try_into().unwrap()) as usize)
+    };
+    let mut out = String::with_capacity(xml.len() + 4 * data.len());
+    let mut rest = 0;
+    while let Some(i) = xml[rest..].find("format=\"appended\"") {
+        let attr = rest + i;
+        let tag_start = xml[..attr].rfind('<').ok_or_else(|| bad("stray attribute"))?;
+        let tag_end = attr + xml[attr..].find("/>").ok_or_else(|| bad("unclosed DataArray"))?;
+        let offset: usize = attribute(&xml[tag_start..tag_end], "offset").and_then(|o| o.parse().ok()).ok_or_else(|| bad("no offset"))?;
+        let (n, block, last) = (u64_at(offset)?, u64_at(offset + 8)?, u64_at(offset + 16)?);
+        if n > data.len() / 8 {
+            return Err(bad("block count beyond the file"));
+        }
+        let mut raw = Vec::new();
+        let mut at = offset + 8 * (3 + n);
+        for k in 0..n {
+            let size = u64_at(offset + 8 * (3 + k))?;
+            let packed = data.get(at..at + size).ok_or_else(|| bad("appended data cut short"))?;
+            let full = if k + 1 == n && last != 0 { last } else { block };
+            raw.extend(c.unpack(packed, full)?);
+            at += size;
+        }
+        let mut inline = (raw.len() as u64).to_le_bytes().to_vec();
+        inline.extend(raw);
+        out.push_str(&xml[rest..attr]);
+        out.push_str("format=\"binary\"");
+        // The attributes after format, without the offset.
+        let after = &xml[attr + "format=\"appended\"".len()..tag_end];
+        let off = format!(" offset=\"{offset}\"");
+        out.push_str(&after.replacen(&off, "", 1));
+        out.push('>');
+        out.push_str(&BASE64.encode(&inline));
+        out.push_str("</DataArray>");
+        rest = tag_end + 2;
+    }
+    out.push_str(&xml[rest..]);
+    out.push_str("</VTKFile>\n");
+    let compressor = format!(" compressor=\"{}\"", c.vtk_name());
+    Ok(out.replacen(&compressor, "", 1).into_bytes())
+}
+
+/// Read a VTK XML file of talus (or any inline one vtkio reads).
+pub fn import(path: &std::path::Path) -> Result<vtkio::Vtk, String> {
+    let shown = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let bytes = std::fs::read(path).map_err(|e| shown(&e))?;
+    let xml = decode(&bytes).map_err(|e| shown(&e))?;
+    vtkio::Vtk::parse_xml(std::io::BufReader::new(&xml[..])).map_err(|e| shown(&e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An inline XML of vtkio's form holding the given arrays.
+    fn inline(arrays: &[(&str, &[u8])]) -> String {
+        let mut s =
+            String::from("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"><X>");
+        for (name, raw) in arrays {
+            let mut b = (raw.len() as u64).to_le_bytes().to_vec();
+            b.extend_from_slice(raw);
+            s.push_str(&format!("<DataArray type=\"UInt8\" Name=\"{name}\" format=\"binary\">\n{}\n</DataArray>", BASE64.encode(&b)));
+        }
+        s.push_str("</X></VTKFile>");
+        s
+    }
+
+    #[test]
+    fn arrays_round_trip_through_both_compressors_at_block_edges() {
+        let noise = |n: usize| (0..n).map(|i| ((i as u64).wrapping_mul(2654435761) >> 7) as u8).collect::<Vec<u8>>();
+        for c in [Compression::Lzma, Compression::Zlib] {
+            // Empty, short, exactly one block, one block and a byte, several blocks.
+            let arrays: Vec<(String, Vec<u8>)> =
+                [0, 5, c.block(), c.block() + 1, 3 * c.block() + 17].iter().map(|&n| (format!("a{n}"), noise(n))).collect();
+            let named: Vec<(&str, &[u8])> = arrays.iter().map(|(n, a)| (n.as_str(), a.as_slice())).collect();
+            let xml = inline(&named);
+            let file = encode(&xml, c).unwrap();
+            assert!(!file.windows(15).any(|w| w == b"format=\"binary\""), "{c:?}: an array stayed inline");
+            let back = decode(&file).unwrap();
+            // Back to vtkio's form, byte for byte but for the whitespace around base64.
+            assert_eq!(String::from_utf8(back).unwrap().replace('\n', ""), xml.replace('\n', ""), "{c:?}");
+        }
+    }
+
+    #[test]
+    fn damaged_files_are_errors_not_panics() {
+        let xml = inline(&[("a", &[7u8; 3000]), ("b", &[1, 2, 3])]);
+        for c in [Compression::Lzma, Compression::Zlib] {
+            let file = encode(&xml, c).unwrap();
+            // Cut inside the first array's blocks and inside the second's header.
+            let data = file.windows(7).position(|w| w == b"raw\">\n_").unwrap() + 7;
+            for cut in [data + 40, data + 70] {
+                assert!(decode(&file[..cut]).is_err(), "{c:?}: a file cut at {cut} of {} decoded", file.len());
+            }
+            // A flipped byte inside a compressed block: xz's CRC-64, zlib's Adler-32 catch it.
+            let at = data + 32 + 8;
+            let mut flipped = file.clone();
+            flipped[at] ^= 0x55;
+            assert!(decode(&flipped).is_err(), "{c:?}: a flipped byte decoded");
+        }
+    }
+}
