@@ -173,3 +173,42 @@ fn figures_are_fit_for_a_paper() {
 
     std::fs::remove_dir_all(fine.parent().unwrap()).ok();
 }
+
+/// An axisymmetric (3D) run gets the deposit's top view and radial profile (per sector too),
+/// as fit for print as the other figures.
+#[test]
+fn a_3d_deposit_has_a_top_view_and_a_radial_profile() {
+    let dir = tmp("axisymmetric");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/column_collapse_3d_quick.toml")).unwrap();
+    // The quick quarter cylinder, coarse and short (0.02 m cells, r0 = h0 = 0.06 m, 0.1 s).
+    let o: Vec<String> = [
+        "grid.cell_size=0.02",
+        "grid.max=[0.2, 0.2, 0.08]",
+        "bodies.0.radius=0.06",
+        "bodies.0.height=0.06",
+        "scales.length=0.06",
+        "scales.height=0.06",
+        "column.right_edge=0.06",
+        "solver.dt=2e-3",
+        "solver.end_time=0.1",
+        "output.every=0.02",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let case = Case::from_str(&text, Path::new("column_collapse_3d_quick.toml"), &o).unwrap();
+    run(&case, &RunOptions { out_dir: dir.clone(), ..Default::default() }, &mut ()).unwrap();
+    let written = plot_run(&dir, &[0.0, 1.0]).unwrap();
+    for name in ["deposit_top.svg", "radial_profile.svg"] {
+        assert!(written.contains(&dir.join(name)), "{name} not written: {written:?}");
+        check_common(&dir.join(name));
+    }
+    let top = read(&dir.join("deposit_top.svg"));
+    assert!(texts(&top).iter().any(|t| t.content == "height z"), "the bar says what it shows");
+    let profile = read(&dir.join("radial_profile.svg"));
+    assert!(texts(&profile).iter().any(|t| t.content == "r (m)"));
+    let sectors: Vec<String> = texts(&profile).into_iter().map(|t| t.content).filter(|t| t.contains("θ")).collect();
+    assert_eq!(sectors.len(), 3, "{sectors:?}");
+    check_legend(&profile, &[sectors[0].as_str(), "T = 0.00"], "radial profile");
+    std::fs::remove_dir_all(&dir).ok();
+}

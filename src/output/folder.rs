@@ -42,7 +42,7 @@ pub fn is_output_file(name: &str) -> bool {
         || numbered("grid_")
         // `talus plot`'s figures (src/plot/report.rs).
         || name.strip_suffix(".png").or_else(|| name.strip_suffix(".svg")).is_some_and(|stem| {
-            matches!(stem, "energy" | "runout" | "heights" | "corner_angle") || stem.starts_with("configurations_")
+            matches!(stem, "energy" | "runout" | "heights" | "corner_angle" | "deposit_top" | "radial_profile") || stem.starts_with("configurations_")
         })
         || (name.starts_with('.') && name.ends_with(".tmp"))
 }

@@ -15,7 +15,20 @@ pub struct Snapshot {
     pub x: Vec<[f64; 2]>,
     /// Whether the run was 3D (`x` is then the side view (x, z)).
     pub three_d: bool,
+    /// 3D: each point's y, the coordinate the side view projects away (empty in 2D).
+    pub depth: Vec<f64>,
+    /// The run's dimension, 2 or 3 (a volume per point is an area in 2D).
+    pub dimension: usize,
     pub fields: BTreeMap<String, Vec<f64>>,
+}
+
+impl Snapshot {
+    /// Mean point spacing: the mean volume per point to the power 1/dimension (m).
+    pub fn spacing(&self) -> Option<f64> {
+        let v = self.fields.get("volume")?;
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        Some(mean.powf(1.0 / self.dimension.max(2) as f64))
+    }
 }
 
 pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
@@ -29,6 +42,7 @@ pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
     let pts: Vec<f64> = p.points.cast_into().ok_or_else(|| format!("{}: unreadable points", path.display()))?;
     let three_d = pts.chunks(3).any(|c| c[2] != 0.0);
     let x = pts.chunks(3).map(|c| if three_d { [c[0], c[2]] } else { [c[0], c[1]] }).collect();
+    let depth = if three_d { pts.chunks(3).map(|c| c[1]).collect() } else { Vec::new() };
     let mut fields = BTreeMap::new();
     for a in p.data.point {
         if let Attribute::DataArray(d) = a
@@ -38,7 +52,7 @@ pub fn read_snapshot(path: &Path, time: f64) -> Result<Snapshot, String> {
             fields.insert(d.name, v);
         }
     }
-    Ok(Snapshot { time, x, three_d, fields })
+    Ok(Snapshot { time, x, three_d, depth, dimension: if three_d { 3 } else { 2 }, fields })
 }
 
 /// Entries (time, file) of a PVD collection.

@@ -168,7 +168,7 @@ fn draw_panel<DB: DrawingBackend>(
     let (w, h) = plot.dim_in_pixel();
     let (base_x, base_y) = plot.get_base_pixel();
     let scale = (w as f64 - 1.0) / (xr.1 - xr.0);
-    let spacing = p.snapshot.fields.get("volume").map(|v| (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt()).unwrap_or(0.003);
+    let spacing = p.snapshot.spacing().unwrap_or(0.003);
     let r = ((spacing * scale).ceil() as i32).clamp(1, 6);
     let mut rgb = vec![255u8; (w * h * 3) as usize];
     {

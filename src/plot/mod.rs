@@ -5,6 +5,7 @@
 //! Two kinds: particle configurations coloured by a field (one panel per time, runs side by side
 //! for comparisons), and curves.
 
+pub mod deposit;
 pub mod figures;
 pub mod report;
 pub mod ticks;

@@ -1,7 +1,7 @@
 //! `talus plot DIR` and `talus compare DIR…`: figures from a run's output folder.
 
 use super::figures::{Colouring, Configurations, Curve, Curves, Panel, field_range};
-use super::save;
+use super::{deposit, save};
 use crate::measure::pressure_noise::pressure_noise;
 use crate::output::read::{Series, Snapshot, read_pvd, read_series, read_snapshot};
 use std::path::{Path, PathBuf};
@@ -43,6 +43,15 @@ impl RunOutput {
             v = v.get(p)?;
         }
         v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+    }
+
+    /// An array of numbers of the case as run, by key path (e.g. `["column", "axis"]`).
+    fn case_array(&self, path: &[&str]) -> Option<Vec<f64>> {
+        let mut v = &self.case;
+        for p in path {
+            v = v.get(p)?;
+        }
+        v.as_array()?.iter().map(|c| c.as_float().or_else(|| c.as_integer().map(|i| i as f64))).collect()
     }
 
     /// |g| of the case (loads.gravity; the schema's default when absent).
@@ -172,7 +181,54 @@ pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
         let title = format!("{} — coloured by {label}", run.label);
         written.extend(save(&Configurations { title, panels, colouring, xr, yr }, &dir.join(format!("configurations_{field}")))?);
     }
+    if let (true, Some(axis)) = (refs.iter().all(|s| s.three_d), run.case_array(&["column", "axis"])) {
+        written.extend(plot_deposit(&run, &snaps, [axis[0], axis[1]], dir)?);
+    }
     written.extend(plot_curves(&[&run], dir)?);
+    Ok(written)
+}
+
+/// An axisymmetric run's deposit: top views (first and last snapshot) coloured by height, and
+/// the surface's radial profile at each clock, the last also per sector of azimuth.
+fn plot_deposit(run: &RunOutput, snaps: &[(f64, Snapshot)], axis: [f64; 2], dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    let (Some(first), Some(last)) = (snaps.first(), snaps.last()) else { return Ok(written) };
+    let tops = [deposit::top_view(&first.1), deposit::top_view(&last.1)];
+    let top_refs: Vec<&Snapshot> = tops.iter().collect();
+    let (xr, yr) = frame(&top_refs);
+    let yr = (yr.0.min(xr.0), yr.1);
+    let colouring =
+        Colouring { field: "height".into(), label: "height z (m)".into(), range: field_range(&top_refs, "height", 1.0), scale: 1.0 };
+    let panels = vec![
+        tops.iter()
+            .zip([first, last])
+            .map(|(s, (clk, _))| Panel { snapshot: s, caption: format!("top view, {} = {clk:.2}", run.clock_name()) })
+            .collect(),
+    ];
+    let title = format!("{} — the deposit from above, coloured by height", run.label);
+    written.extend(save(&Configurations { title, panels, colouring, xr, yr }, &dir.join("deposit_top"))?);
+
+    let dr = run.case_value(&["grid", "cell_size"]).unwrap_or(0.01);
+    let mut curves: Vec<Curve> = snaps
+        .iter()
+        .enumerate()
+        .map(|(i, (clk, s))| Curve::line(format!("{} = {clk:.2}", run.clock_name()), deposit::radial_profile(s, axis, dr, None), i, false))
+        .collect();
+    let (t0, t1) = deposit::azimuth_range(&last.1, axis);
+    let w = (t1 - t0) / 3.0;
+    for k in 0..3 {
+        let (a, b) = (t0 + k as f64 * w, t0 + (k + 1) as f64 * w);
+        let name = format!("{} = {:.2}, θ {:.0}–{:.0}°", run.clock_name(), last.0, a.to_degrees(), b.to_degrees());
+        curves.push(Curve::line(name, deposit::radial_profile(&last.1, axis, dr, Some((a, b))), snaps.len() - 1 + k + 1, true));
+    }
+    let fig = Curves {
+        title: "Radial profile of the free surface".into(),
+        xlabel: "r (m)".into(),
+        ylabel: "surface height (m)".into(),
+        curves,
+        references: Vec::new(),
+    };
+    written.extend(save(&fig, &dir.join("radial_profile"))?);
     Ok(written)
 }
 
