@@ -150,7 +150,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
 /// states, median of repeated timed loops.
 pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
     use crate::material::{ConstitutiveLaw, History};
-    use crate::tensor::{Mat3, embed, push};
+    use crate::math::tensor::{Mat3, embed, push};
     use std::hint::black_box;
     use std::time::Instant;
     let nh = Law::NeoHookean(NeoHookean::from_youngs(200e3, 0.29));

@@ -9,11 +9,11 @@
 
 pub mod bench;
 pub mod case;
-pub mod dim;
 pub mod formulation;
 pub mod grid;
 pub mod linalg;
 pub mod material;
+pub mod math;
 pub mod measure;
 pub mod model;
 pub mod output;
@@ -22,4 +22,3 @@ pub mod plot;
 pub mod run;
 pub mod simulation;
 pub mod step;
-pub mod tensor;

@@ -255,7 +255,7 @@ fn spin<const D: usize>(kind: ElementKind, formulation: Formulation, steps: usiz
         let mut exact = x0[i];
         exact[0] = c[0] - (x0[i][1] - c[1]);
         exact[1] = c[1] + (x0[i][0] - c[0]);
-        err = err.max(talus::dim::distance(&p.x[i], &exact) / a);
+        err = err.max(talus::math::dim::distance(&p.x[i], &exact) / a);
     }
     let jmax = p.f.iter().map(|f| (f.determinant() - 1.0).abs()).fold(0.0, f64::max);
     (err, (lz(&p) - l0) / l0, jmax)

@@ -438,7 +438,7 @@ fn cook_3d(n: usize, formulation: Formulation, material: Material, load: f64) ->
                     }
                 }
             }
-            p.push(x, q.weight * 8.0 * talus::dim::det(&j), rho, [0.0; 3], 0, 0);
+            p.push(x, q.weight * 8.0 * talus::math::dim::det(&j), rho, [0.0; 3], 0, 0);
         }
     }
     let mut st = Stepper::new(settings(formulation));

@@ -4,11 +4,11 @@
 
 use super::schema::*;
 use super::{Case, CaseError, footprint};
-use crate::dim::{AXES, side_names};
 use crate::grid::element::quadrature::{HEX_COUNTS, TRIANGLE_COUNTS};
 use crate::grid::{ElementKind, Family, StructuredGrid};
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, NeoHookean};
+use crate::math::dim::{AXES, side_names};
 use crate::measure::column::ColumnGeometry;
 use crate::model::Model;
 use crate::output::vtu::{ParticleField, SnapshotFormat};
@@ -395,7 +395,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         Some(sc) => {
             c.positive("scales.length", sc.length)?;
             c.positive("scales.height", sc.height)?;
-            let gn = crate::dim::dot(&gravity, &gravity).sqrt();
+            let gn = crate::math::dim::dot(&gravity, &gravity).sqrt();
             c.require(gn > 0.0, "loads.gravity", gravity, "dimensionless time needs gravity")?;
             Some(Scales { length: sc.length, height: sc.height, gravity: gn })
         }

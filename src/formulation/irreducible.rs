@@ -7,7 +7,7 @@
 
 use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics};
 use crate::material::ConstitutiveLaw;
-use crate::tensor::push;
+use crate::math::tensor::push;
 
 /// Add the residual (and tangent, if `tangent`) of one point; returns its trial state.
 #[inline]

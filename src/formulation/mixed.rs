@@ -60,7 +60,7 @@
 use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, contract, kinematics};
 use crate::grid::MAX_NODES;
 use crate::material::ConstitutiveLaw;
-use crate::tensor::push;
+use crate::math::tensor::push;
 
 /// Add the residual (and tangent) of one point; returns its trial state.
 #[inline]

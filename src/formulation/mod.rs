@@ -1,7 +1,7 @@
 //! Residual and tangent contributions of one material point, per formulation.
 //!
 //! Written once for D = 2 (plane strain) and D = 3; indices i, j, k, l run over the D directions
-//! of the kinematics, and the tensors are 3×3 (see [`crate::tensor::embed`]).
+//! of the kinematics, and the tensors are 3×3 (see [`crate::math::tensor::embed`]).
 //!
 //! Updated Lagrangian on a reset grid (docs/theory.md §1): within a step the grid nodes move with the
 //! unknown increments Δu from the configuration at t_n. At a point with shape functions N_a and
@@ -21,7 +21,7 @@
 //! ```
 //!
 //! Its linearisation, with the law's tangent A_ijkl = ∂τ_ij/∂l_kl (l = ∇_x δu: the *total*
-//! derivative of τ along (I + ε l) F, see [`crate::tensor`]) and the change of the spatial
+//! derivative of τ along (I + ε l) F, see [`crate::math::tensor`]) and the change of the spatial
 //! gradients, δ(∇_x N_a)_j = −(∇_x N_a)_m l_mj, is
 //!
 //! ```text
@@ -37,10 +37,10 @@
 pub mod irreducible;
 pub mod mixed;
 
-use crate::dim;
 use crate::grid::{MAX_NODES, Shape};
 use crate::material::{History, Response};
-use crate::tensor::{Mat3, embed};
+use crate::math::dim;
+use crate::math::tensor::{Mat3, embed};
 
 /// Largest element-local system: 8 nodes × (3 displacements + 1 pressure).
 pub const MAX_LOCAL: usize = MAX_NODES * 4;
@@ -142,7 +142,7 @@ pub fn add_displacement_block<const D: usize>(
     v0: f64,
     kin: &Kinematics<D>,
     tau: &Mat3,
-    dtau: &crate::tensor::Tangent<D>,
+    dtau: &crate::math::tensor::Tangent<D>,
 ) {
     let nd = local.ndof;
     // w[a][k][l] = A_·jkl g_a,j (a D-vector over i)

@@ -21,7 +21,7 @@
 //! `back` (y), `bottom`, `top` (z).
 
 use super::{ElementKind, Family, Mesh, Side, locate::Locator};
-use crate::dim::side_names;
+use crate::math::dim::side_names;
 
 /// How a square or cube cell is split into simplices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -256,7 +256,7 @@ mod tests {
                     // Edges from node 0: to nodes 1, 2, 3 (tet) or along x, y, z (hex: 1, 3, 4).
                     let edge = if kind == ElementKind::Tet4 { [1, 2, 3] } else { [1, 3, 4] };
                     let j: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|k| c[edge[k]][r] - c[0][r]));
-                    let det = crate::dim::det(&j);
+                    let det = crate::math::dim::det(&j);
                     assert!(det > 0.0, "{kind:?} {diagonal:?} element {e}: det {det}");
                     total += m.element_measure(e);
                 }

@@ -5,7 +5,7 @@
 //! its plastic history. A step of the solver hands the law the *trial* tensor
 //! bᵉ_tr = f bᵉ_n fᵀ (f = F_{n+1} F_n⁻¹, the incremental deformation gradient) and gets back the
 //! Kirchhoff stress τ, the updated history, and on request the consistent tangent — the
-//! directional derivative of τ along a spatial velocity gradient l (see [`crate::tensor`]).
+//! directional derivative of τ along a spatial velocity gradient l (see [`crate::math::tensor`]).
 //!
 //! The volumetric and deviatoric responses are kept apart so that the two formulations share one
 //! law (seed eq. 7-9):
@@ -18,7 +18,7 @@
 pub mod drucker_prager;
 pub mod neo_hookean;
 
-use crate::tensor::{Mat3, ScalarTangent, Tangent};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent};
 pub use drucker_prager::DruckerPrager;
 pub use neo_hookean::NeoHookean;
 
@@ -176,7 +176,7 @@ pub fn moduli(youngs: f64, poisson: f64) -> (f64, f64) {
 pub(crate) mod testing {
     //! Finite-difference checks shared by the laws' tests.
     use super::*;
-    use crate::tensor::{basis, norm, perturb};
+    use crate::math::tensor::{basis, norm, perturb};
 
     /// Largest relative error between the analytic tangent and central differences of the
     /// stress update, over the in-plane directions (and the pressure, when given).

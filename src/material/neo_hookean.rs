@@ -26,7 +26,7 @@
 //! ```
 
 use super::{ConstitutiveLaw, History, PointTangent, Regime, Response};
-use crate::tensor::{Mat3, ScalarTangent, Tangent, dev, eye, volumetric_split};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, eye, volumetric_split};
 
 /// Neo-Hookean elastic law (bulk modulus K, shear modulus G, both in Pa).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -165,7 +165,7 @@ impl ConstitutiveLaw for NeoHookean {
 mod tests {
     use super::*;
     use crate::material::testing::tangent_error;
-    use crate::tensor::{basis, ddot, embed, perturb, push};
+    use crate::math::tensor::{basis, ddot, embed, perturb, push};
 
     fn law() -> NeoHookean {
         NeoHookean::from_youngs(200e3, 0.29)
@@ -225,10 +225,10 @@ mod tests {
             let t = nh.trial(&b);
             for k in 0..3 {
                 for l in 0..3 {
-                    let a = nh.trial_derivative(&t, &crate::tensor::basis(k, l));
+                    let a = nh.trial_derivative(&t, &crate::math::tensor::basis(k, l));
                     let c = nh.trial_derivative_basis(&t, k, l);
                     assert!(
-                        crate::tensor::norm(&(a.ds - c.ds)) < 1e-12 * nh.shear
+                        crate::math::tensor::norm(&(a.ds - c.ds)) < 1e-12 * nh.shear
                             && (a.dmu_bar - c.dmu_bar).abs() < 1e-12 * nh.shear
                             && a.dtheta == c.dtheta
                     );

@@ -27,7 +27,7 @@ pub fn energies<const D: usize>(model: &Model<D>, p: &Particles<D>, mixed: bool)
         e.kinetic += 0.5 * p.mass[i] * p.v[i].iter().map(|v| v.powi(2)).sum::<f64>();
         let pressure = mixed.then_some(p.mean_stress[i]);
         e.strain += p.volume0[i] * model.materials[p.material[i] as usize].law.stored_energy(&p.history[i].be, pressure);
-        e.gravitational -= p.mass[i] * crate::dim::dot(&g, &p.x[i]);
+        e.gravitational -= p.mass[i] * crate::math::dim::dot(&g, &p.x[i]);
     }
     e
 }

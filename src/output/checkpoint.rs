@@ -20,10 +20,10 @@
 
 use super::atomic::write_atomic;
 use crate::material::History;
+use crate::math::tensor::Mat3;
 use crate::particles::Particles;
 use crate::simulation::{RunStats, SimulationState};
 use crate::step::{PhaseTimes, StepperState};
-use crate::tensor::Mat3;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"TALUSCK5";

@@ -16,9 +16,9 @@
 
 use super::atomic::write_atomic;
 use super::vtk_encoding::{Compression, encode};
+use crate::math::tensor::{Mat3, dev, norm};
 use crate::model::Model;
 use crate::particles::Particles;
-use crate::tensor::{Mat3, dev, norm};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use vtkio::model::*;
@@ -114,7 +114,7 @@ fn floats(values: Vec<f64>, precision: Precision) -> IOBuffer {
 
 /// D-vectors as VTK's 3-vectors (z = 0 in 2D).
 fn vec3<const D: usize>(v: &[[f64; D]]) -> Vec<f64> {
-    v.iter().flat_map(|p| crate::dim::pad(*p)).collect()
+    v.iter().flat_map(|p| crate::math::dim::pad(*p)).collect()
 }
 
 fn tensor(m: &Mat3) -> [f64; 9] {

@@ -8,7 +8,7 @@
 pub mod generate;
 
 use crate::material::History;
-use crate::tensor::Mat3;
+use crate::math::tensor::Mat3;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Particles<const D: usize> {

@@ -16,9 +16,9 @@ use super::locate::Located;
 use super::time_scheme::Integrator;
 use crate::formulation::TrialPoint;
 use crate::material::ConstitutiveLaw;
+use crate::math::tensor::push;
 use crate::model::Model;
 use crate::particles::Particles;
-use crate::tensor::push;
 use rayon::prelude::*;
 
 /// `slot[p]`: the position of point p in the grouped order (where its trial state is).

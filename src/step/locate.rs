@@ -4,8 +4,8 @@
 //! storage order. Every later loop runs over elements in increasing id and over their points in
 //! that order, so all sums are done in one fixed order whatever the thread count.
 
-use crate::dim::pad;
 use crate::grid::{Mesh, Shape};
+use crate::math::dim::pad;
 use rayon::prelude::*;
 
 #[derive(Clone, Debug)]

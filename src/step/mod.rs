@@ -235,7 +235,7 @@ impl<const D: usize> Stepper<D> {
     /// Kinetic energy of the grid at the end of the last step, Σ ½ m_I |v_I,n+1|²: the motion the
     /// grid resolves (the points may carry more, see [`g2p`]).
     pub fn grid_kinetic_energy(&self) -> f64 {
-        self.nodal.mass.iter().zip(&self.v_new).map(|(m, v)| 0.5 * m * crate::dim::dot(v, v)).sum()
+        self.nodal.mass.iter().zip(&self.v_new).map(|(m, v)| 0.5 * m * crate::math::dim::dot(v, v)).sum()
     }
 
     /// Nodal pressure (Kirchhoff mean stress) of the last converged step.

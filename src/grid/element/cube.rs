@@ -15,7 +15,7 @@
 //! structured grid's cells).
 
 use super::{ElementKind, Family, INSIDE_TOL, MAX_NODES, QuadraturePoint, ReferenceElement, Shape, planar_area};
-use crate::dim;
+use crate::math::dim;
 
 /// The cube family.
 #[derive(Clone, Copy, Debug)]

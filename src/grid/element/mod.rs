@@ -261,7 +261,7 @@ mod tests {
         check_family::<2, Cube>(&quad, [0.4, 0.5], [1.3, 0.5], polygon_area(&quad));
         let tet = [[0.1, 0.0, 0.05], [1.2, 0.1, 0.0], [0.2, 1.1, 0.1], [0.0, 0.2, 0.9]];
         // |det [p₁ − p₀, p₂ − p₀, p₃ − p₀]| / 6.
-        let vol = crate::dim::det(&[[1.1, 0.1, -0.1], [0.1, 1.1, 0.2], [-0.05, 0.05, 0.85]]).abs() / 6.0;
+        let vol = crate::math::dim::det(&[[1.1, 0.1, -0.1], [0.1, 1.1, 0.2], [-0.05, 0.05, 0.85]]).abs() / 6.0;
         check_family::<3, Simplex>(&tet, [0.3, 0.3, 0.2], [1.0, 1.0, 1.0], vol);
         // A brick [0, 2] × [0, 1] × [0, 0.5] with its top face sheared by 0.3 in x: volume 1.
         let hex = [

@@ -17,7 +17,7 @@
 //! ```
 
 use super::{ElementKind, Family, INSIDE_TOL, MAX_NODES, QuadraturePoint, ReferenceElement, Shape, planar_area};
-use crate::dim::{self, dot};
+use crate::math::dim::{self, dot};
 
 /// The simplex family.
 #[derive(Clone, Copy, Debug)]

@@ -26,7 +26,7 @@ pub use yield_criterion::{DruckerPragerYield, cone_coefficient};
 
 use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
 use crate::material::neo_hookean::ElasticTrialDerivative;
-use crate::tensor::{Mat3, ScalarTangent, Tangent, dev, eye};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, eye};
 
 /// Drucker-Prager elastoplastic law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,7 +76,7 @@ impl DruckerPrager {
     pub fn transmitted(&self, be_trial: &Mat3, history: &History, pi_h: f64) -> (f64, f64, f64) {
         let cut = self.tension_cut(history);
         let k = self.elastic.bulk;
-        let theta = crate::tensor::volumetric_split(be_trial).0;
+        let theta = crate::math::tensor::volumetric_split(be_trial).0;
         let opening = k * theta - cut;
         let relieved = pi_h + opening.max(0.0);
         if relieved >= cut {
@@ -161,7 +161,7 @@ impl ConstitutiveLaw for DruckerPrager {
         // as π_cut (θ − θ_cut) — nothing at all for a cohesionless material — so an opened point
         // (Jᵉ > 1 remembered) stores no energy, as it carries no stress.
         let cut = self.yield_criterion.apex_pressure(self.hardening.kappa0);
-        let (theta, _) = crate::tensor::volumetric_split(be);
+        let (theta, _) = crate::math::tensor::volumetric_split(be);
         let k = self.elastic.bulk;
         let excess = theta - cut / k;
         if pressure.is_none() && excess > 0.0 && cut.is_finite() {

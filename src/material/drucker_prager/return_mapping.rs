@@ -51,7 +51,7 @@
 
 use super::{DruckerPragerYield, LinearHardening};
 use crate::material::neo_hookean::{ElasticTrial, ElasticTrialDerivative, NeoHookean};
-use crate::tensor::{Mat3, ddot, eye, norm};
+use crate::math::tensor::{Mat3, ddot, eye, norm};
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 const SQRT3: f64 = 1.732_050_807_568_877_2;
@@ -192,7 +192,7 @@ impl Cone<'_> {
         let bbar = shat + eye() * unit_determinant_shift(&shat, 1.0);
         let _ = pi_law;
         // Jᵉ keeps the opening (see the module notes): θ = θ_tr − √3 μ_ψ Δγ, capped or not.
-        let theta = crate::tensor::volumetric_split(be_trial).0 - SQRT3 * self.dilatancy * dgamma;
+        let theta = crate::math::tensor::volumetric_split(be_trial).0 - SQRT3 * self.dilatancy * dgamma;
         (bbar * (2.0 / 3.0 * theta).exp(), eps_new)
     }
 }

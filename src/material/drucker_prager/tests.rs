@@ -1,7 +1,7 @@
 use super::*;
 use crate::material::Response;
 use crate::material::testing::tangent_error;
-use crate::tensor::{dev, embed, norm, push};
+use crate::math::tensor::{dev, embed, norm, push};
 use proptest::prelude::*;
 
 /// Seed Table 1: E = 200 kPa, ν = 0.29, friction coefficient 0.633 = tan φ, no cohesion.

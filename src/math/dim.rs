@@ -11,7 +11,7 @@
 //! element of any dimension ([`crate::grid::MAX_NODES`] = 8, the hexahedron) and loops run over
 //! the actual node count.
 //!
-//! Tensors stay 3×3 in both dimensions ([`crate::tensor`]): in plane strain the in-plane block
+//! Tensors stay 3×3 in both dimensions ([`crate::math::tensor`]): in plane strain the in-plane block
 //! holds the kinematics and the out-of-plane stretch is 1, which is also how the laws see it.
 //!
 //! The 2×2 formulas below are written out exactly as the 2D code had them, so that the generic
