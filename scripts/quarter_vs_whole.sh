@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The axisymmetric collapse (a = 1, cases/column_collapse_3d_quick.toml) as a quarter with two
 # symmetry planes and as the whole cylinder, on the same 0.02 m hexahedra, and the quarter also
-# on 0.01 m (the study's resolution) and with the mixed formulation (issue #10).
-#   scripts/quarter_vs_whole.sh      # about 15 min on 2 cores (the runs go two at a time, one thread each)
+# on 0.01 m (the study's resolution), each quarter with both formulations (issue #10). The
+# cylinder is seeded in polar cells, so the whole holds 3,240 points and the quarter 880 (not a
+# mirror image of it): the two agree as discretisations of one problem, not bit for bit.
+#   scripts/quarter_vs_whole.sh      # about 35 min on 2 cores (runs two at a time, one thread each)
 # Output: out/quarter_whole/; the table: docs/study/quarter_whole.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +29,7 @@ wait
 run quarter_h0.02_mixed "${coarse[@]}" --set solver.formulation=mixed &
 run quarter_h0.01 &
 wait
+run quarter_h0.01_mixed --set solver.formulation=mixed
 {
   echo "# Axisymmetric collapse, a = 1: quarter against whole cylinder, mesh, formulation"
   echo
@@ -37,7 +40,7 @@ wait
   echo "| run | points | steps | Newton it/step | rest at T | runout | h∞/r₀ | azimuthal spread | wall s (1 thread) |"
   echo "|---|---|---|---|---|---|---|---|---|"
   val() { grep -m1 "\"$1\":" "$2" | sed 's/.*: //; s/,$//'; }
-  for name in quarter_h0.02 whole_h0.02 quarter_h0.02_mixed quarter_h0.01; do
+  for name in quarter_h0.02 whole_h0.02 quarter_h0.02_mixed quarter_h0.01 quarter_h0.01_mixed; do
     f="$OUT/$name/summary.json"
     [ -f "$f" ] || continue
     awk -v n="$name" -v p="$(val particles "$f")" -v s="$(val steps "$f")" -v it="$(val mean_iterations_per_step "$f")" \
