@@ -58,3 +58,8 @@ done
   done
 } > docs/study/axisymmetric.md
 cat docs/study/axisymmetric.md
+
+# The figures against the laws (talus compare picks the axisymmetric laws for runs with column.axis).
+"$T" compare "$OUT"/a*/ --laws --table-only --out "$OUT/compare" > /dev/null
+mkdir -p docs/study/axisymmetric
+cp "$OUT/compare/runout_vs_a.png" "$OUT/compare/height_vs_a.png" docs/study/axisymmetric/

@@ -350,6 +350,8 @@ pub const RUNOUT_LAW_PIECES: [(f64, f64); 2] = [(0.0, 2.3), (2.3, f64::INFINITY)
 
 /// The ranges of a over which [`height_law`]'s pieces hold.
 pub const HEIGHT_LAW_PIECES: [(f64, f64); 2] = [(0.0, 0.7), (0.7, f64::INFINITY)];
+const HEIGHT_LAW_PIECES_LOW: [(f64, f64); 1] = [HEIGHT_LAW_PIECES[0]];
+const HEIGHT_LAW_PIECES_HIGH: [(f64, f64); 1] = [HEIGHT_LAW_PIECES[1]];
 
 /// Sample points (a values) of each piece `(lo, hi)` clipped to `range`: 40 per piece, its
 /// ends included, one segment per piece that meets the range.
@@ -365,6 +367,82 @@ pub fn law_segments(pieces: &[(f64, f64)], range: (f64, f64)) -> Vec<Vec<f64>> {
 /// (low, high) of the final-height law: H_f/l₀ ≈ a for a ≲ 0.7, a^(1/3) … a^0.4 above.
 pub fn height_law(a: f64) -> (f64, f64) {
     if a <= 0.7 { (a, a) } else { (a.powf(1.0 / 3.0), a.powf(0.4)) }
+}
+
+/// The axisymmetric laws of docs/benchmarks.md §3D (Lube et al. 2004; Lajeunesse et al. 2004):
+/// (r∞ − r₀)/r₀ ≈ 1.24 a below a = 1.7, 1.6 a^½ above.
+pub fn axisymmetric_runout_law(a: f64) -> f64 {
+    if a < 1.7 { 1.24 * a } else { 1.6 * a.sqrt() }
+}
+
+/// h∞/r₀ ≈ a below a = 0.74, 0.88 a^⅙ above.
+pub fn axisymmetric_height_law(a: f64) -> f64 {
+    if a < 0.74 { a } else { 0.88 * a.powf(1.0 / 6.0) }
+}
+
+/// One experimental law as drawn: legend name, the ranges of a where its pieces hold, its value.
+pub struct Law {
+    pub name: &'static str,
+    pub pieces: &'static [(f64, f64)],
+    pub f: fn(f64) -> f64,
+}
+
+/// The laws a study of one geometry is compared with, and its axis names.
+pub struct Laws {
+    pub runout: Vec<Law>,
+    /// Several where the experiments give a band (drawn as its low and high ends).
+    pub height: Vec<Law>,
+    pub a_axis: &'static str,
+    pub runout_axis: &'static str,
+    pub height_axis: &'static str,
+}
+
+impl Laws {
+    /// Planar (2D) columns: Lajeunesse et al. 2005, Lube et al. 2005.
+    pub fn planar() -> Self {
+        Self {
+            runout: vec![Law { name: "experiments: 1.2 a (a ≤ 2.3), 1.9 a^(2/3) (a > 2.3)", pieces: &RUNOUT_LAW_PIECES, f: runout_law }],
+            height: vec![
+                Law { name: "experiments: a (a ≤ 0.7)", pieces: &HEIGHT_LAW_PIECES_LOW, f: |a| height_law(a).0 },
+                Law { name: "experiments, low: a^(1/3) (a > 0.7)", pieces: &HEIGHT_LAW_PIECES_HIGH, f: |a| height_law(a).0 },
+                Law { name: "experiments, high: a^0.4 (a > 0.7)", pieces: &HEIGHT_LAW_PIECES_HIGH, f: |a| height_law(a).1 },
+            ],
+            a_axis: "a = h₀/l₀ (–)",
+            runout_axis: "(L_f − l₀)/l₀ (–)",
+            height_axis: "H_f/l₀ (–)",
+        }
+    }
+
+    /// Axisymmetric (3D) columns about a vertical axis.
+    pub fn axisymmetric() -> Self {
+        Self {
+            runout: vec![Law {
+                name: "experiments: 1.24 a (a < 1.7), 1.6 a^(1/2) (a > 1.7)",
+                pieces: &[(0.0, 1.7), (1.7, f64::INFINITY)],
+                f: axisymmetric_runout_law,
+            }],
+            height: vec![Law {
+                name: "experiments: a (a < 0.74), 0.88 a^(1/6) (a > 0.74)",
+                pieces: &[(0.0, 0.74), (0.74, f64::INFINITY)],
+                f: axisymmetric_height_law,
+            }],
+            a_axis: "a = h₀/r₀ (–)",
+            runout_axis: "(r∞ − r₀)/r₀ (–)",
+            height_axis: "h∞/r₀ (–)",
+        }
+    }
+
+    /// The runout law's value at a.
+    fn runout_at(&self, a: f64) -> f64 {
+        (self.runout[0].f)(a)
+    }
+
+    /// (low, high) of the height laws that hold at a.
+    fn height_at(&self, a: f64) -> (f64, f64) {
+        let holds = |l: &&Law| l.pieces.iter().any(|&(lo, hi)| a > lo && a <= hi);
+        let v: Vec<f64> = self.height.iter().filter(holds).map(|l| (l.f)(a)).collect();
+        (v.iter().cloned().fold(f64::INFINITY, f64::min), v.iter().cloned().fold(f64::NEG_INFINITY, f64::max))
+    }
 }
 
 fn fmt(v: Option<f64>, digits: usize) -> String {
@@ -410,10 +488,14 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
     // The table.
     let mut md = String::new();
     let t_ref = 0.8;
+    let laws = if runs.iter().all(|r| r.case_array(&["column", "axis"]).is_some()) { Laws::axisymmetric() } else { Laws::planar() };
     if opts.laws {
-        md.push_str(
-            "| run | a | runout (L_f−l₀)/l₀ | law | H_f/l₀ | law | rest T | rest t/τ_c | front 95% t/τ_c | steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
-        );
+        let bare = |axis: &str| axis.trim_end_matches(" (–)").to_string();
+        md.push_str(&format!(
+            "| run | a | runout {} | law | {} | law | rest T | rest t/τ_c | front 95% t/τ_c | steps | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+            bare(laws.runout_axis),
+            bare(laws.height_axis)
+        ));
     } else {
         md.push_str(&format!(
             "| run | cell (m) | Δt (s) | points | runout R | runout L | H_f/l₀ | corner height at T = {t_ref} (m) | corner angle at T = {t_ref} (°) | front at T = {t_ref} (m) | max height at T = {t_ref} (m) | pressure noise at T = {t_ref} (kPa) | rest T | rest t/τ_c | front 95% t/τ_c | steps | Newton it/step | cuts | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
@@ -428,13 +510,13 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         let rest_tau = num(&col["rest_time"]).zip(r.tau_c()).map(|(t, tau)| t / tau);
         if opts.laws {
             let a0 = r.aspect_ratio().unwrap_or(f64::NAN);
-            let (lo, hi) = height_law(a0);
+            let (lo, hi) = laws.height_at(a0);
             md.push_str(&format!(
                 "| {} | {:.2} | {} | {:.2} | {} | {:.2}–{:.2} | {} | {} | {} | {} | {} |\n",
                 label(r),
                 a0,
                 fmt(num(&col["runout_right"]), 2),
-                runout_law(a0),
+                laws.runout_at(a0),
                 fmt(num(&col["height_ratio"]), 3),
                 lo,
                 hi,
@@ -489,9 +571,12 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
         // pieces meet), over the studied range of a.
         let a_runs = law_points.iter().flat_map(|e| e.1.iter().map(|p| p.0));
         let (a_lo, a_hi) = a_runs.fold((0.05f64, 3.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
-        let law = |name: &str, colour: usize, pieces: &[(f64, f64)], f: &dyn Fn(f64) -> f64| Curve {
-            name: name.into(),
-            segments: law_segments(pieces, (a_lo, a_hi)).into_iter().map(|seg| seg.into_iter().map(|a| (a, f(a))).collect()).collect(),
+        let law = |l: &Law, colour: usize| Curve {
+            name: l.name.into(),
+            segments: law_segments(l.pieces, (a_lo, a_hi))
+                .into_iter()
+                .map(|seg| seg.into_iter().map(|a| (a, (l.f)(a))).collect())
+                .collect(),
             colour,
             dashed: true,
             markers: false,
@@ -503,30 +588,27 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             dashed: false,
             markers: true,
         };
-        let mut cs = vec![law("experiments: 1.2 a (a ≤ 2.3), 1.9 a^(2/3) (a > 2.3)", 5, &RUNOUT_LAW_PIECES, &runout_law)];
+        let mut cs: Vec<Curve> = laws.runout.iter().map(|l| law(l, 5)).collect();
         for (i, (name, ro, _)) in law_points.iter().enumerate() {
             cs.push(talus(i, name, ro));
         }
         let fig = Curves {
             title: "Relative runout against aspect ratio".into(),
-            xlabel: "a = h₀/l₀ (–)".into(),
-            ylabel: "(L_f − l₀)/l₀ (–)".into(),
+            xlabel: laws.a_axis.into(),
+            ylabel: laws.runout_axis.into(),
             curves: cs,
             references: Vec::new(),
         };
         written.extend(save(&fig, &out.join("runout_vs_a"))?);
-        let mut hs = vec![
-            law("experiments: a (a ≤ 0.7)", 5, &HEIGHT_LAW_PIECES[..1], &|a| height_law(a).0),
-            law("experiments, low: a^(1/3) (a > 0.7)", 5, &HEIGHT_LAW_PIECES[1..], &|a| height_law(a).0),
-            law("experiments, high: a^0.4 (a > 0.7)", 4, &HEIGHT_LAW_PIECES[1..], &|a| height_law(a).1),
-        ];
+        // The band's ends: the low end in the law colour, the high end in the next.
+        let mut hs: Vec<Curve> = laws.height.iter().enumerate().map(|(k, l)| law(l, if k == 2 { 4 } else { 5 })).collect();
         for (i, (name, _, h)) in law_points.iter().enumerate() {
             hs.push(talus(i, name, h));
         }
         let fig = Curves {
             title: "Final height against aspect ratio".into(),
-            xlabel: "a = h₀/l₀ (–)".into(),
-            ylabel: "H_f/l₀ (–)".into(),
+            xlabel: laws.a_axis.into(),
+            ylabel: laws.height_axis.into(),
             curves: hs,
             references: Vec::new(),
         };
@@ -555,5 +637,16 @@ mod tests {
         // A study inside one piece draws that piece only.
         assert_eq!(law_segments(&HEIGHT_LAW_PIECES, (1.0, 3.0)).len(), 1);
         assert_eq!(law_segments(&HEIGHT_LAW_PIECES, (0.05, 3.0)).len(), 2);
+        // Every law's pieces meet where its function changes form; the table's band at a.
+        for laws in [Laws::planar(), Laws::axisymmetric()] {
+            for l in laws.runout.iter().chain(&laws.height) {
+                assert!(l.pieces.windows(2).all(|w| w[0].1 == w[1].0), "{}", l.name);
+            }
+        }
+        assert_eq!(Laws::planar().height_at(0.5), (0.5, 0.5));
+        assert_eq!(Laws::planar().height_at(2.0), (2f64.powf(1.0 / 3.0), 2f64.powf(0.4)));
+        assert_eq!(Laws::axisymmetric().height_at(2.0), (0.88 * 2f64.powf(1.0 / 6.0), 0.88 * 2f64.powf(1.0 / 6.0)));
+        assert_eq!(Laws::axisymmetric().runout_at(1.0), 1.24);
+        assert_eq!(Laws::axisymmetric().runout_at(4.0), 3.2);
     }
 }
