@@ -234,25 +234,20 @@ impl Curve {
     }
 }
 
-/// Curves on one set of axes, the legend beside them; reference points (e.g. experiments) as
-/// crosses.
+/// Curves on one set of axes, the legend beside them.
 pub struct Curves {
     pub title: String,
     pub xlabel: String,
     pub ylabel: String,
     pub curves: Vec<Curve>,
-    pub references: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 const CHART_W: u32 = 1000;
 const LEGEND_PX: u32 = 18;
 
 impl Curves {
-    fn legend_entries(&self) -> usize {
-        self.curves.len() + self.references.len()
-    }
     fn legend_width(&self) -> u32 {
-        let longest = self.curves.iter().map(|c| c.name.chars().count()).chain(self.references.iter().map(|r| r.0.chars().count())).max();
+        let longest = self.curves.iter().map(|c| c.name.chars().count()).max();
         // DejaVu Sans averages about 0.55 em per character.
         longest.map(|n| 70 + (n as f64 * 0.56 * LEGEND_PX as f64) as u32).unwrap_or(0)
     }
@@ -264,18 +259,13 @@ impl Curves {
 
 impl Figure for Curves {
     fn size(&self) -> (u32, u32) {
-        (CHART_W + self.legend_width(), (650).max(60 + 28 * self.legend_entries() as u32))
+        (CHART_W + self.legend_width(), (650).max(60 + 28 * self.curves.len() as u32))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> PlotResult {
         let (chart_area, legend) = root.split_horizontally(CHART_W);
         let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-        let all = self
-            .curves
-            .iter()
-            .flat_map(|c| c.segments.iter().flatten())
-            .chain(self.references.iter().flat_map(|r| r.1.iter()))
-            .filter(finite);
+        let all = self.curves.iter().flat_map(|c| c.segments.iter().flatten()).filter(finite);
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
         for p in all {
             (x0, x1, y0, y1) = (x0.min(p.0), x1.max(p.0), y0.min(p.1), y1.max(p.1));
@@ -323,10 +313,6 @@ impl Figure for Curves {
                 }
             }
         }
-        for (i, (_, pts)) in self.references.iter().enumerate() {
-            let col = BLACK.mix(if i == 0 { 1.0 } else { 0.6 });
-            chart.draw_series(pts.iter().map(|p| Cross::new(*p, 7, col.stroke_width(2)))).map_err(err)?;
-        }
 
         // The legend, right of the axes: a sample of each line (and marker), then its name.
         let font = ("sans-serif", LEGEND_PX).into_font();
@@ -347,12 +333,6 @@ impl Figure for Curves {
                 legend.draw(&Circle::new((24, y), 5, style.color.filled())).map_err(err)?;
             }
             legend.draw(&Text::new(c.name.clone(), (54, y), left_centred(&font))).map_err(err)?;
-        }
-        for (i, (name, _)) in self.references.iter().enumerate() {
-            let y = row(self.curves.len() + i);
-            let col = BLACK.mix(if i == 0 { 1.0 } else { 0.6 });
-            legend.draw(&Cross::new((24, y), 6, col.stroke_width(2))).map_err(err)?;
-            legend.draw(&Text::new(name.clone(), (54, y), left_centred(&font))).map_err(err)?;
         }
         Ok(())
     }

@@ -226,7 +226,6 @@ fn plot_deposit(run: &RunOutput, snaps: &[(f64, Snapshot)], axis: [f64; 2], dir:
         xlabel: "r (m)".into(),
         ylabel: "surface height (m)".into(),
         curves,
-        references: Vec::new(),
     };
     written.extend(save(&fig, &dir.join("radial_profile"))?);
     Ok(written)
@@ -282,7 +281,6 @@ pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, Stri
             xlabel: runs[0].clock_axis().into(),
             ylabel: ylabel.to_string(),
             curves: cs,
-            references: Vec::new(),
         };
         written.extend(save(&fig, &out.join(name))?);
     }
@@ -588,31 +586,20 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
             dashed: false,
             markers: true,
         };
-        let mut cs: Vec<Curve> = laws.runout.iter().map(|l| law(l, 5)).collect();
-        for (i, (name, ro, _)) in law_points.iter().enumerate() {
-            cs.push(talus(i, name, ro));
+        // Runout and final height, each: the laws (a height band's high end in the next colour),
+        // then talus' computed points per formulation.
+        let figures = [
+            ("runout_vs_a", "Relative runout against aspect ratio", laws.runout_axis, &laws.runout, 0),
+            ("height_vs_a", "Final height against aspect ratio", laws.height_axis, &laws.height, 1),
+        ];
+        for (file, title, ylabel, drawn, which) in figures {
+            let mut curves: Vec<Curve> = drawn.iter().enumerate().map(|(k, l)| law(l, if k == 2 { 4 } else { 5 })).collect();
+            for (i, (name, ro, h)) in law_points.iter().enumerate() {
+                curves.push(talus(i, name, if which == 0 { ro } else { h }));
+            }
+            let fig = Curves { title: title.into(), xlabel: laws.a_axis.into(), ylabel: ylabel.into(), curves };
+            written.extend(save(&fig, &out.join(file))?);
         }
-        let fig = Curves {
-            title: "Relative runout against aspect ratio".into(),
-            xlabel: laws.a_axis.into(),
-            ylabel: laws.runout_axis.into(),
-            curves: cs,
-            references: Vec::new(),
-        };
-        written.extend(save(&fig, &out.join("runout_vs_a"))?);
-        // The band's ends: the low end in the law colour, the high end in the next.
-        let mut hs: Vec<Curve> = laws.height.iter().enumerate().map(|(k, l)| law(l, if k == 2 { 4 } else { 5 })).collect();
-        for (i, (name, _, h)) in law_points.iter().enumerate() {
-            hs.push(talus(i, name, h));
-        }
-        let fig = Curves {
-            title: "Final height against aspect ratio".into(),
-            xlabel: laws.a_axis.into(),
-            ylabel: laws.height_axis.into(),
-            curves: hs,
-            references: Vec::new(),
-        };
-        written.extend(save(&fig, &out.join("height_vs_a"))?);
     }
     let path = out.join("table.md");
     std::fs::write(&path, &md).map_err(|e| format!("{}: {e}", path.display()))?;
