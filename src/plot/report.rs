@@ -221,12 +221,8 @@ fn plot_deposit(run: &RunOutput, snaps: &[(f64, Snapshot)], axis: [f64; 2], dir:
         let name = format!("{} = {:.2}, θ {:.0}–{:.0}°", run.clock_name(), last.0, a.to_degrees(), b.to_degrees());
         curves.push(Curve::line(name, deposit::radial_profile(&last.1, axis, dr, Some((a, b))), snaps.len() - 1 + k + 1, true));
     }
-    let fig = Curves {
-        title: "Radial profile of the free surface".into(),
-        xlabel: "r (m)".into(),
-        ylabel: "surface height (m)".into(),
-        curves,
-    };
+    let fig =
+        Curves { title: "Radial profile of the free surface".into(), xlabel: "r (m)".into(), ylabel: "surface height (m)".into(), curves };
     written.extend(save(&fig, &dir.join("radial_profile"))?);
     Ok(written)
 }
