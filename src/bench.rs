@@ -213,6 +213,22 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         println!("{law:>16} {state:>14} {a:>10.1} {b:>14.1}");
     }
     println!();
+    // The first Krylov solve of a thread makes the dense kernels of faer (private-gemm-x86) keep
+    // a workspace of twice the L3 cache for the life of the thread: a fixed cost, not one per
+    // point. A small warm-up run pays it before the measurements, which then count per point
+    // what a size adds.
+    let before = reset_peak();
+    if dim == 2 {
+        measure::<2>(4, "neo_hookean", LinearSolverKind::Iterative, 1, 1e-5)?
+    } else {
+        measure::<3>(2, "neo_hookean", LinearSolverKind::Iterative, 1, 1e-5)?
+    };
+    if let (Some(a), Some(b)) = (before, reset_peak()) {
+        println!(
+            "fixed workspace kept by the linear-algebra kernels after a first solve: {:.1} MB (not counted per point)",
+            (b as f64 - a as f64) / 1e6
+        );
+    }
     let grid = if dim == 2 { "T3 grids with 3 points per triangle, 1 m square" } else { "H8 grids with 8 points per cell, 1 m cube" };
     println!("talus bench — {} threads, Newmark, {grid}, E = 5 MPa", rayon::current_num_threads());
     println!(

@@ -69,6 +69,7 @@ fn tangent_error<const D: usize>(kind: ElementKind, material: Material, mixed: b
         particles: &p,
         materials: &model.materials,
         located: &loc,
+        pattern: &pattern,
         scatter: &scatter,
         mixed,
         stabilization: 1.0,
@@ -105,8 +106,8 @@ fn tangent_error<const D: usize>(kind: ElementKind, material: Material, mixed: b
     assemble(&inp, &du, &pi, true, &mut buf, &mut r0, &mut k).unwrap();
     let mut dense = vec![vec![0.0; n]; n];
     for j in 0..n {
-        for q in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-            dense[pattern.row_idx[q]][j] = k[q];
+        for q in pattern.col_ptr[j] as usize..pattern.col_ptr[j + 1] as usize {
+            dense[pattern.row_idx[q] as usize][j] = k[q];
         }
     }
     let kmax = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));

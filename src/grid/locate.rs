@@ -4,7 +4,7 @@
 //! over the bounding box (about one element per bin), each listing the elements whose bounding
 //! box overlaps it; a query tests only the candidates of its bin.
 
-use super::{Mesh, Shape, StructuredGrid};
+use super::{Mesh, StructuredGrid};
 
 #[derive(Clone, Debug)]
 pub enum Locator<const D: usize> {
@@ -86,12 +86,12 @@ impl<const D: usize> Locator<D> {
     }
 
     #[inline]
-    pub fn find(&self, mesh: &Mesh<D>, x: [f64; D]) -> Option<(u32, Shape<D>)> {
+    pub fn find(&self, mesh: &Mesh<D>, x: [f64; D]) -> Option<(u32, [f64; D])> {
         match self {
             Locator::None => None,
             Locator::Structured(g) => {
                 let e = g.element_at(x)?;
-                mesh.shape_in(e, x).map(|s| (e as u32, s))
+                mesh.natural_in(e, x).map(|xi| (e as u32, xi))
             }
             Locator::Bins(b) => {
                 let tol = 1e-9;
@@ -104,7 +104,7 @@ impl<const D: usize> Locator<D> {
                     idx[k] = (f.max(0.0) as usize).min(b.n[k] - 1);
                 }
                 let k = b.flat(&idx);
-                b.items[b.start[k] as usize..b.start[k + 1] as usize].iter().find_map(|&e| mesh.shape_in(e as usize, x).map(|s| (e, s)))
+                b.items[b.start[k] as usize..b.start[k + 1] as usize].iter().find_map(|&e| mesh.natural_in(e as usize, x).map(|xi| (e, xi)))
             }
         }
     }
@@ -113,7 +113,7 @@ impl<const D: usize> Locator<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::{Diagonal, ElementKind};
+    use crate::grid::{Diagonal, ElementKind, Shape};
 
     fn agree<const D: usize>(s: &Mesh<D>, points: impl Iterator<Item = [f64; D]>, outside: [f64; D]) {
         let u = Mesh::from_elements(s.kind, s.nodes.clone(), s.connectivity().to_vec(), s.sides.clone());

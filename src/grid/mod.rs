@@ -88,27 +88,67 @@ impl<const D: usize> Mesh<D> {
         self.element(e).iter().map(|&n| self.nodes[n as usize]).collect()
     }
 
-    /// Shape functions of element e at x, if x lies in it.
+    /// Natural coordinates ξ of x in element e, if x lies in it (simplex: (λ₁, …, λ_D); cube:
+    /// ξ ∈ [−1, 1]^D). A point's ξ and its element determine its shape functions
+    /// ([`Self::shape`]), so they are what a located point stores.
     #[inline]
-    pub fn shape_in(&self, e: usize, x: [f64; D]) -> Option<Shape<D>> {
+    pub fn natural_in(&self, e: usize, x: [f64; D]) -> Option<[f64; D]> {
         match self.kind.family() {
-            Family::Simplex => {
-                let g = &self.simplex[e];
-                g.contains(&x).then(|| g.shape(&x))
-            }
+            Family::Simplex => self.simplex[e].natural_inside(&x),
             Family::Cube => {
                 let c = self.corners(e);
-                let p = &c[..1 << D];
-                let xi = Cube::natural(p, &x)?;
-                <Cube as ReferenceElement<D>>::inside(&xi).then(|| Cube::shape(p, &xi))
+                let xi = Cube::natural(&c[..1 << D], &x)?;
+                <Cube as ReferenceElement<D>>::inside(&xi).then_some(xi)
             }
         }
     }
 
-    /// The element containing x and the shape functions there; None outside the mesh.
+    /// Shape functions and spatial gradients in element e at natural coordinates ξ.
     #[inline]
-    pub fn locate(&self, x: [f64; D]) -> Option<(u32, Shape<D>)> {
+    pub fn shape(&self, e: usize, xi: &[f64; D]) -> Shape<D> {
+        match self.kind.family() {
+            Family::Simplex => self.simplex[e].shape_natural(xi),
+            Family::Cube => {
+                let c = self.corners(e);
+                Cube::shape(&c[..1 << D], xi)
+            }
+        }
+    }
+
+    /// Shape function values at natural coordinates ξ (the same numbers as [`Self::shape`]'s).
+    #[inline]
+    pub fn values(&self, xi: &[f64; D]) -> [f64; MAX_NODES] {
+        match self.kind.family() {
+            Family::Simplex => SimplexGeometry::values(xi),
+            Family::Cube => Cube::values(xi),
+        }
+    }
+
+    /// The value of shape function `a` at natural coordinates ξ (the same number as
+    /// [`Self::values`]' entry a).
+    #[inline]
+    pub fn value(&self, a: usize, xi: &[f64; D]) -> f64 {
+        match self.kind.family() {
+            Family::Simplex => SimplexGeometry::value(a, xi),
+            Family::Cube => Cube::value(a, xi),
+        }
+    }
+
+    /// Shape functions of element e at x, if x lies in it.
+    #[inline]
+    pub fn shape_in(&self, e: usize, x: [f64; D]) -> Option<Shape<D>> {
+        self.natural_in(e, x).map(|xi| self.shape(e, &xi))
+    }
+
+    /// The element containing x and x's natural coordinates there; None outside the mesh.
+    #[inline]
+    pub fn find(&self, x: [f64; D]) -> Option<(u32, [f64; D])> {
         self.locator.find(self, x)
+    }
+
+    /// The element containing x and the shape functions there; None outside the mesh.
+    pub fn locate(&self, x: [f64; D]) -> Option<(u32, Shape<D>)> {
+        self.find(x).map(|(e, xi)| (e, self.shape(e as usize, &xi)))
     }
 
     pub fn side(&self, name: &str) -> Option<&Side<D>> {

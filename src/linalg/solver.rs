@@ -48,7 +48,7 @@ pub struct SystemMatrix<'a> {
 }
 
 impl SystemMatrix<'_> {
-    fn faer(&self) -> SparseColMatRef<'_, usize, f64> {
+    fn faer(&self) -> SparseColMatRef<'_, u32, f64> {
         let p = self.pattern;
         let sym = SymbolicSparseColMatRef::new_checked(p.n, p.n, &p.col_ptr, None, &p.row_idx);
         SparseColMatRef::new(sym, self.values)
@@ -59,14 +59,14 @@ impl SystemMatrix<'_> {
         y.iter_mut().for_each(|v| *v = 0.0);
         let p = self.pattern;
         for j in 0..p.n {
-            for k in p.col_ptr[j]..p.col_ptr[j + 1] {
-                y[p.row_idx[k]] += self.values[k] * x[j];
+            for k in p.col_ptr[j] as usize..p.col_ptr[j + 1] as usize {
+                y[p.row_idx[k] as usize] += self.values[k] * x[j];
             }
         }
     }
 
     pub fn diagonal(&self) -> Vec<f64> {
-        self.pattern.diag.iter().map(|&k| self.values[k]).collect()
+        self.pattern.diag.iter().map(|&k| self.values[k as usize]).collect()
     }
 }
 
@@ -96,8 +96,9 @@ pub trait LinearSolver: Send {
     /// Take `a` as the matrix of the following solves. Returns whether a symbolic analysis was
     /// computed (the pattern changed).
     fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError>;
-    /// Solve A x = b with the last factored matrix.
-    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError>;
+    /// Solve A x = b with the last factored matrix; `a` is that matrix, unchanged since
+    /// (the solver keeps no copy of it).
+    fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError>;
     fn name(&self) -> &'static str;
     /// What this solver carries from one step to the next that changes its answers, with
     /// `generation` the pattern of the current equation system (a checkpoint keeps it).
@@ -130,27 +131,6 @@ fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
-/// A matrix kept by a solver between `factor` and `solve`.
-#[derive(Default)]
-struct Stored {
-    pattern: Option<Arc<Pattern>>,
-    values: Vec<f64>,
-    symmetric: bool,
-}
-
-impl Stored {
-    fn keep(&mut self, a: &SystemMatrix<'_>) {
-        self.pattern = Some(a.pattern.clone());
-        self.values.clear();
-        self.values.extend_from_slice(a.values);
-        self.symmetric = a.symmetric;
-    }
-
-    fn matrix(&self) -> Option<SystemMatrix<'_>> {
-        self.pattern.as_ref().map(|p| SystemMatrix { pattern: p, values: &self.values, symmetric: self.symmetric })
-    }
-}
-
 fn relative_residual(a: &SystemMatrix<'_>, b: &[f64], x: &[f64], r: &mut Vec<f64>) -> f64 {
     r.resize(b.len(), 0.0);
     a.apply(x, r);
@@ -161,19 +141,18 @@ fn relative_residual(a: &SystemMatrix<'_>, b: &[f64], x: &[f64], r: &mut Vec<f64
 /// Sparse direct solver with cached symbolic analyses.
 #[derive(Default)]
 pub struct Direct {
-    llt: Option<(u64, SymbolicLlt<usize>)>,
-    lu: Option<(u64, SymbolicLu<usize>)>,
+    llt: Option<(u64, SymbolicLlt<u32>)>,
+    lu: Option<(u64, SymbolicLu<u32>)>,
     /// Pattern generation whose matrix was found not positive definite.
     not_spd: Option<u64>,
     factor: Option<(Factor, &'static str)>,
-    stored: Stored,
     scratch: Vec<f64>,
 }
 
 #[allow(clippy::large_enum_variant)] // one per solver, not per entry
 enum Factor {
-    Llt(Llt<usize, f64>),
-    Lu(Lu<usize, f64>),
+    Llt(Llt<u32, f64>),
+    Lu(Lu<u32, f64>),
 }
 
 impl Factor {
@@ -216,23 +195,21 @@ impl LinearSolver for Direct {
             let f = Lu::try_new_with_symbolic(sym, mat).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
             self.factor = Some((Factor::Lu(f), "lu"));
         }
-        self.stored.keep(&a);
         Ok(analysed)
     }
 
-    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+    fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
         let (factor, method) = self.factor.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
-        let a = self.stored.matrix().unwrap();
         x.copy_from_slice(b);
         factor.solve_in_place(x);
         let mut scratch = std::mem::take(&mut self.scratch);
-        let mut rel = relative_residual(&a, b, x, &mut scratch);
+        let mut rel = relative_residual(a, b, x, &mut scratch);
         let mut steps = 0;
         // Iterative refinement: a saddle-point LU near the incompressible limit can lose digits.
         while rel > 1e-12 && rel.is_finite() && steps < 3 {
             factor.solve_in_place(&mut scratch);
             x.iter_mut().zip(&scratch).for_each(|(xi, di)| *xi += di);
-            rel = relative_residual(&a, b, x, &mut scratch);
+            rel = relative_residual(a, b, x, &mut scratch);
             steps += 1;
         }
         self.scratch = scratch;
@@ -259,26 +236,23 @@ impl LinearSolver for Direct {
 pub struct Iterative {
     pub rel_tol: f64,
     pub max_iters: usize,
-    stored: Stored,
     precond: Option<JacobiPrecond<f64>>,
 }
 
 impl Default for Iterative {
     fn default() -> Self {
-        Self { rel_tol: 1e-10, max_iters: 5000, stored: Stored::default(), precond: None }
+        Self { rel_tol: 1e-10, max_iters: 5000, precond: None }
     }
 }
 
 impl LinearSolver for Iterative {
     fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
         self.precond = Some(JacobiPrecond::try_from_diagonal(&a.diagonal()).map_err(|e| SolveError::Singular(format!("{e:?}")))?);
-        self.stored.keep(&a);
         Ok(false)
     }
 
-    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
-        let a = self.stored.matrix().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
-        let precond = self.precond.as_ref().unwrap();
+    fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+        let precond = self.precond.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
         let n = b.len();
         let mat = a.faer();
         // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
@@ -326,7 +300,7 @@ impl LinearSolver for Iterative {
             return Err(SolveError::NonFinite);
         }
         let mut r = Vec::new();
-        let rel = relative_residual(&a, b, x, &mut r);
+        let rel = relative_residual(a, b, x, &mut r);
         Ok(SolveStats { method, iterations, analysed: false, relative_residual: rel })
     }
 
@@ -371,18 +345,17 @@ impl LinearSolver for Auto {
         self.iterative.factor(a)
     }
 
-    fn solve(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
+    fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
         if self.direct_ready {
-            return self.direct.solve(b, x);
+            return self.direct.solve(a, b, x);
         }
-        match self.iterative.solve(b, x) {
+        match self.iterative.solve(a, b, x) {
             Ok(s) => Ok(s),
             Err(SolveError::NoConvergence { .. }) | Err(SolveError::Singular(_)) => {
-                let a = self.iterative.stored.matrix().unwrap();
-                self.direct.factor(a)?;
+                self.direct.factor(a.clone())?;
                 self.direct_ready = true;
                 self.direct_left = self.direct_for;
-                let mut s = self.direct.solve(b, x)?;
+                let mut s = self.direct.solve(a, b, x)?;
                 s.iterations += self.krylov_cap;
                 Ok(s)
             }
@@ -418,7 +391,7 @@ mod tests {
         for e in 0..elems.len() {
             for a in 0..4 {
                 for b in 0..4 {
-                    let k = s.kpos[(e * 4 + a) * 4 + b] as usize;
+                    let k = s.position(&p, e, a, b).unwrap();
                     let same = (a % 2) == (b % 2);
                     let sign = if (a / 2) == (b / 2) { 1.0 } else { -1.0 };
                     if same {
@@ -428,7 +401,7 @@ mod tests {
             }
         }
         for &d in &p.diag {
-            v[d] += shift;
+            v[d as usize] += shift;
         }
         (p, v)
     }
@@ -441,8 +414,8 @@ mod tests {
         let mut b = vec![0.0; p.n];
         a.apply(&x_true, &mut b);
         let mut x = vec![0.0; p.n];
-        solver.factor(a).unwrap();
-        let stats = solver.solve(&b, &mut x).unwrap();
+        solver.factor(a.clone()).unwrap();
+        let stats = solver.solve(&a, &b, &mut x).unwrap();
         let err = x.iter().zip(&x_true).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(err < 1e-8, "{}: error {err}", stats.method);
     }
@@ -463,14 +436,14 @@ mod tests {
     #[test]
     fn indefinite_symmetric_falls_back_to_lu() {
         let (p, mut v) = chain(10, 0.1, 0.0);
-        v[p.diag[3]] = -5.0;
+        v[p.diag[3] as usize] = -5.0;
         let p = Arc::new(p);
         let a = SystemMatrix { pattern: &p, values: &v, symmetric: true };
         let b: Vec<f64> = (0..p.n).map(|i| i as f64).collect();
         let mut x = vec![0.0; p.n];
         let mut d = Direct::default();
-        d.factor(a).unwrap();
-        let st = d.solve(&b, &mut x).unwrap();
+        d.factor(a.clone()).unwrap();
+        let st = d.solve(&a, &b, &mut x).unwrap();
         assert_eq!(st.method, "lu");
         assert!(st.relative_residual < 1e-12);
     }

@@ -1,16 +1,19 @@
 //! Assembly of the internal-force residual and the tangent over the active elements.
 //!
-//! Elements are processed in parallel in fixed chunks; each element sums its points in their
-//! fixed order into an element-local block, and the blocks are then added into the global
-//! vector and CSC values in element order by one thread. The result is therefore the same bit
-//! for bit with any number of threads, and nothing is allocated per point or per iteration
-//! (the buffers live in [`AssemblyBuffers`] and are reused).
+//! The elements are taken in batches of [`BATCH`]. Within a batch they are processed in
+//! parallel in fixed chunks, each element summing its points in their fixed order into an
+//! element-local block; the blocks are then added into the global vector and CSC values in
+//! element order, in parallel over [`Scatter::owners`]: each task owns a range of nodes and adds
+//! exactly the entries of their columns (and rows of the residual), taking the elements in
+//! order. Every global entry is thus the same sum in the same order with any number of threads
+//! (bit for bit), the block buffer is bounded by the batch and not by the problem, and nothing
+//! is allocated per point or per iteration (the buffers live in [`AssemblyBuffers`]).
 
 use super::locate::Located;
-use crate::formulation::{Inverted, Local, MAX_LOCAL, PointInput, TrialPoint, irreducible, mixed};
+use crate::formulation::{Inverted, Local, MAX_LOCAL, PointInput, irreducible, mixed};
 use crate::grid::element::{Cube, Family, Simplex};
 use crate::grid::{MAX_NODES, Mesh, ReferenceElement};
-use crate::linalg::{NONE, Scatter};
+use crate::linalg::{NONE, Pattern, Scatter};
 use crate::material::{ConstitutiveLaw, Material};
 use crate::particles::Particles;
 use crate::step::settings::PppIntegration;
@@ -19,12 +22,17 @@ use rayon::prelude::*;
 /// Elements per parallel task.
 const CHUNK: usize = 16;
 
+/// Elements per batch: the element blocks of one batch are held at a time (8 MiB for
+/// hexahedra in the mixed formulation).
+pub const BATCH: usize = 1024;
+
 /// Read-only inputs of an assembly.
 pub struct AssemblyInput<'a, const D: usize> {
     pub mesh: &'a Mesh<D>,
     pub particles: &'a Particles<D>,
     pub materials: &'a [Material],
     pub located: &'a Located<D>,
+    pub pattern: &'a Pattern,
     pub scatter: &'a Scatter,
     pub mixed: bool,
     /// PPP factor (α = stabilization / G).
@@ -32,12 +40,11 @@ pub struct AssemblyInput<'a, const D: usize> {
     pub ppp: PppIntegration,
 }
 
-/// Reused storage: element blocks and the points' trial states (in grouped order).
+/// Reused storage: the element blocks of one batch.
 #[derive(Default)]
 pub struct AssemblyBuffers {
     local_r: Vec<f64>,
     local_k: Vec<f64>,
-    pub trial: Vec<TrialPoint>,
 }
 
 /// Assemble at nodal increments `du` and nodal pressures `pi` (all mesh nodes). Writes the
@@ -53,79 +60,128 @@ pub fn assemble<const D: usize>(
 ) -> Result<(), Inverted> {
     let ne = inp.located.active.len();
     let nd = inp.scatter.ndof_e;
-    let np = inp.particles.len();
-    buf.local_r.clear();
-    buf.local_r.resize(ne * nd, 0.0);
+    let batch = ne.min(BATCH);
+    buf.local_r.resize(batch * nd, 0.0);
     if tangent {
-        buf.local_k.clear();
-        buf.local_k.resize(ne * nd * nd, 0.0);
+        buf.local_k.resize(batch * nd * nd, 0.0);
     }
-    buf.trial.resize(np, TrialPoint::default());
-
-    // Split the buffers into per-chunk pieces.
-    let start = &inp.located.start;
-    let mut tasks = Vec::with_capacity(ne.div_ceil(CHUNK));
-    {
-        let (mut rr, mut kk, mut tt) = (&mut buf.local_r[..], &mut buf.local_k[..], &mut buf.trial[..]);
-        let mut e0 = 0;
-        while e0 < ne {
-            let e1 = (e0 + CHUNK).min(ne);
-            let (r_c, rest) = rr.split_at_mut((e1 - e0) * nd);
-            rr = rest;
-            let k_len = if tangent { (e1 - e0) * nd * nd } else { 0 };
-            let (k_c, rest) = kk.split_at_mut(k_len);
-            kk = rest;
-            let (t_c, rest) = tt.split_at_mut((start[e1] - start[e0]) as usize);
-            tt = rest;
-            tasks.push((e0, e1, r_c, k_c, t_c));
-            e0 = e1;
-        }
-    }
-    let results: Vec<Result<(), Inverted>> = tasks
-        .into_par_iter()
-        .map(|(e0, e1, r_c, k_c, t_c)| {
-            let base = start[e0] as usize;
-            let mut r_rest = r_c;
-            let mut k_rest = k_c;
-            for ei in e0..e1 {
-                let (r_e, r_tail) = r_rest.split_at_mut(nd);
-                r_rest = r_tail;
-                let (k_e, k_tail) = k_rest.split_at_mut(if tangent { nd * nd } else { 0 });
-                k_rest = k_tail;
-                let local = Local { ndof: nd, r: r_e, k: k_e };
-                element(inp, ei, du, pi, tangent, local, &mut t_c[start[ei] as usize - base..start[ei + 1] as usize - base])?;
-            }
-            Ok(())
-        })
-        .collect();
-    if let Some(Err(e)) = results.into_iter().find(|r| r.is_err()) {
-        return Err(e);
-    }
-
-    // Scatter in element order.
     r.iter_mut().for_each(|v| *v = 0.0);
     if tangent {
         values.iter_mut().for_each(|v| *v = 0.0);
     }
-    let sc = inp.scatter;
-    for ei in 0..ne {
-        for a in 0..nd {
-            let g = sc.rdof[ei * nd + a];
-            if g != NONE {
-                r[g as usize] += buf.local_r[ei * nd + a];
-            }
+    let mut b0 = 0;
+    while b0 < ne {
+        let b1 = (b0 + BATCH).min(ne);
+        let count = b1 - b0;
+        let local_r = &mut buf.local_r[..count * nd];
+        let local_k = if tangent { &mut buf.local_k[..count * nd * nd] } else { &mut buf.local_k[..0] };
+        local_r.iter_mut().for_each(|v| *v = 0.0);
+        local_k.iter_mut().for_each(|v| *v = 0.0);
+        let kk = if tangent { nd * nd } else { 0 };
+        let mut tasks = Vec::with_capacity(count.div_ceil(CHUNK));
+        let (mut r_rest, mut k_rest) = (local_r, local_k);
+        let mut e0 = b0;
+        while e0 < b1 {
+            let e1 = (e0 + CHUNK).min(b1);
+            let (r_c, rr) = std::mem::take(&mut r_rest).split_at_mut((e1 - e0) * nd);
+            let (k_c, kr) = std::mem::take(&mut k_rest).split_at_mut((e1 - e0) * kk);
+            (r_rest, k_rest) = (rr, kr);
+            tasks.push((e0, e1, r_c, k_c));
+            e0 = e1;
         }
-        if tangent {
-            let kp = &sc.kpos[ei * nd * nd..(ei + 1) * nd * nd];
-            let kl = &buf.local_k[ei * nd * nd..(ei + 1) * nd * nd];
-            for (&pos, &v) in kp.iter().zip(kl) {
-                if pos != NONE {
-                    values[pos as usize] += v;
+        let results: Vec<Result<(), Inverted>> = tasks
+            .into_par_iter()
+            .map(|(e0, e1, r_c, k_c)| {
+                for (j, ei) in (e0..e1).enumerate() {
+                    let local = Local { ndof: nd, r: &mut r_c[j * nd..(j + 1) * nd], k: &mut k_c[j * kk..(j + 1) * kk] };
+                    element(inp, ei, du, pi, tangent, local)?;
+                }
+                Ok(())
+            })
+            .collect();
+        if let Some(Err(e)) = results.into_iter().find(|r| r.is_err()) {
+            return Err(e);
+        }
+        scatter(
+            inp.pattern,
+            inp.scatter,
+            b0..b1,
+            &buf.local_r[..count * nd],
+            if tangent { &buf.local_k[..count * nd * nd] } else { &[] },
+            r,
+            values,
+        );
+        b0 = b1;
+    }
+    Ok(())
+}
+
+/// Add the blocks of elements `range` (`local_r`, `local_k` from its first element) into `r`
+/// and, if `local_k` is not empty, `values`, in element order, one task per owner range.
+fn scatter(
+    pattern: &Pattern,
+    sc: &Scatter,
+    range: std::ops::Range<usize>,
+    local_r: &[f64],
+    local_k: &[f64],
+    r: &mut [f64],
+    values: &mut [f64],
+) {
+    let (nn, ndn, nd) = (sc.nn, sc.ndn, sc.ndof_e);
+    let tangent = !local_k.is_empty();
+    // Split r and values at the owners' first equations and first column entries.
+    let mut pieces = Vec::with_capacity(sc.owners.len());
+    let (mut r_rest, mut v_rest) = (&mut r[..], &mut values[..]);
+    let (mut r_at, mut v_at) = (0usize, 0usize);
+    for t in 0..sc.owners.len() - 1 {
+        let (lo, hi) = (sc.owners[t] as usize, sc.owners[t + 1] as usize);
+        // First equation at or after node `hi` (or the end).
+        let end = sc.first[hi..].iter().find(|&&f| f != NONE).map_or(pattern.n, |&f| f as usize);
+        let (r_t, rr) = std::mem::take(&mut r_rest).split_at_mut(end - r_at);
+        r_rest = rr;
+        let v_end = if tangent { pattern.col_ptr[end] as usize } else { 0 };
+        let (v_t, vr) = std::mem::take(&mut v_rest).split_at_mut(v_end - v_at);
+        v_rest = vr;
+        pieces.push((lo as u32..hi as u32, r_at, v_at, r_t, v_t));
+        r_at = end;
+        v_at = v_end;
+    }
+    pieces.into_par_iter().for_each(|(own, r_at, v_at, r_t, v_t)| {
+        for (k, e) in range.clone().enumerate() {
+            let nodes = &sc.nodes[e * nn..(e + 1) * nn];
+            let eqs = &sc.rdof[e * nd..(e + 1) * nd];
+            for (b, node) in nodes.iter().enumerate() {
+                if !own.contains(node) {
+                    continue;
+                }
+                for c in 0..ndn {
+                    let col = eqs[b * ndn + c];
+                    if col == NONE {
+                        continue;
+                    }
+                    r_t[col as usize - r_at] += local_r[k * nd + b * ndn + c];
+                    if !tangent {
+                        continue;
+                    }
+                    let base = pattern.col_ptr[col as usize] as usize - v_at;
+                    let block = &local_k[k * nd * nd..(k + 1) * nd * nd];
+                    for a in 0..nn {
+                        let off = sc.offset[(e * nn + b) * nn + a];
+                        if off == NONE {
+                            continue;
+                        }
+                        let first = sc.first[nodes[a] as usize];
+                        for i in 0..ndn {
+                            let row = eqs[a * ndn + i];
+                            if row != NONE {
+                                v_t[base + (off + row - first) as usize] += block[(a * ndn + i) * nd + b * ndn + c];
+                            }
+                        }
+                    }
                 }
             }
         }
-    }
-    Ok(())
+    });
 }
 
 /// One element: all its points, then (mixed) the element's PPP term.
@@ -136,7 +192,6 @@ fn element<const D: usize>(
     pi: &[f64],
     tangent: bool,
     mut local: Local<'_>,
-    trial: &mut [TrialPoint],
 ) -> Result<(), Inverted> {
     let loc = inp.located;
     let e = loc.active[ei] as usize;
@@ -151,25 +206,29 @@ fn element<const D: usize>(
     debug_assert!(local.ndof <= MAX_LOCAL);
     let pts = &loc.order[loc.start[ei] as usize..loc.start[ei + 1] as usize];
     let ps = inp.particles;
-    for (slot, &p) in trial.iter_mut().zip(pts) {
+    for &p in pts {
         let p = p as usize;
+        let shape = inp.mesh.shape(e, &loc.xi[p]);
         let input = PointInput {
             nn,
-            shape: &loc.shape[p],
+            shape: &shape,
             du: &du_e,
             pi: &pi_e,
             history: &ps.history[p],
             volume0: ps.volume0[p],
             law: &inp.materials[ps.material[p] as usize].law,
         };
-        *slot =
-            if inp.mixed { mixed::add_point(&input, tangent, &mut local)? } else { irreducible::add_point(&input, tangent, &mut local)? };
+        if inp.mixed {
+            mixed::add_point(&input, tangent, &mut local)?;
+        } else {
+            irreducible::add_point(&input, tangent, &mut local)?;
+        }
     }
     if inp.mixed {
         let proj = pts.iter().map(|&p| {
             let p = p as usize;
             let g = inp.materials[ps.material[p] as usize].law.shear_modulus();
-            mixed::ProjectionPoint { n: loc.shape[p].n, weight: ps.volume0[p], alpha: inp.stabilization / g }
+            mixed::ProjectionPoint { n: inp.mesh.values(&loc.xi[p]), weight: ps.volume0[p], alpha: inp.stabilization / g }
         });
         match inp.ppp {
             PppIntegration::Points => mixed::add_stabilization(&mut local, D + 1, nn, proj, &pi_e, tangent),

@@ -14,21 +14,24 @@
 
 use super::locate::Located;
 use super::time_scheme::Integrator;
-use crate::formulation::TrialPoint;
+use crate::formulation::{PointInput, trial_point};
+use crate::grid::MAX_NODES;
 use crate::material::ConstitutiveLaw;
 use crate::math::tensor::push;
 use crate::model::Model;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
-/// `slot[p]`: the position of point p in the grouped order (where its trial state is).
+/// Commit the converged increments `du` (and, mixed, the nodal pressures `pi`). Each point's
+/// trial state is recomputed from them ([`trial_point`]: the numbers of the converged
+/// assembly).
+#[allow(clippy::too_many_arguments)]
 pub fn g2p<const D: usize>(
     model: &Model<D>,
     particles: &mut Particles<D>,
     located: &Located<D>,
-    slot: &[u32],
-    trial: &[TrialPoint],
     du: &[[f64; D]],
+    pi: Option<&[f64]>,
     a_nodal: &[[f64; D]],
     v_nodal: &[[f64; D]],
     pic: f64,
@@ -36,13 +39,22 @@ pub fn g2p<const D: usize>(
 ) {
     let mesh = &model.mesh;
     let nne = mesh.kind.nodes();
-    let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, .. } = particles;
-    let material = &*material;
+    let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, volume0, .. } = particles;
+    let (material, volume0) = (&*material, &*volume0);
     (x, u, v, a, f, history, stress, mean_stress, regime).into_par_iter().enumerate().for_each(
         |(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
-            let t = &trial[slot[p] as usize];
-            let nodes = mesh.element(located.elem[p] as usize);
-            let n = &located.shape[p].n;
+            let e = located.elem[p] as usize;
+            let nodes = mesh.element(e);
+            let shape = mesh.shape(e, &located.xi[p]);
+            let law = &model.materials[material[p] as usize].law;
+            let (mut du_e, mut pi_e) = ([[0.0; D]; MAX_NODES], [0.0; MAX_NODES]);
+            for k in 0..nne {
+                du_e[k] = du[nodes[k] as usize];
+                pi_e[k] = pi.map_or(0.0, |pi| pi[nodes[k] as usize]);
+            }
+            let input = PointInput { nn: nne, shape: &shape, du: &du_e, pi: &pi_e, history: h, volume0: volume0[p], law };
+            let t = trial_point(&input, pi.is_some()).expect("the converged iterate was assembled from these numbers");
+            let n = &shape.n;
             let mut d = [0.0; D];
             let mut acc = [0.0; D];
             let mut vg = [0.0; D];
@@ -63,7 +75,6 @@ pub fn g2p<const D: usize>(
             let f_new = t.f_inc * *f;
             *f = f_new;
             let be_trial = push(&t.f_inc, &h.be);
-            let law = &model.materials[material[p] as usize].law;
             *h = law.commit(&be_trial, h, &t.response);
             *st = t.response.tau / f_new.determinant();
             *mean = t.mean;

@@ -4,7 +4,7 @@
 //! storage order. Every later loop runs over elements in increasing id and over their points in
 //! that order, so all sums are done in one fixed order whatever the thread count.
 
-use crate::grid::{Mesh, Shape};
+use crate::grid::Mesh;
 use crate::math::dim::pad;
 use rayon::prelude::*;
 
@@ -12,8 +12,10 @@ use rayon::prelude::*;
 pub struct Located<const D: usize> {
     /// Element of each point.
     pub elem: Vec<u32>,
-    /// Shape functions and reference-grid gradients at each point.
-    pub shape: Vec<Shape<D>>,
+    /// Natural coordinates of each point in its element: with the element they give its shape
+    /// functions and gradients ([`Mesh::shape`]), which every phase recomputes where it needs
+    /// them rather than storing 8 values and 24 gradients per point.
+    pub xi: Vec<[f64; D]>,
     /// Point ids grouped by element.
     pub order: Vec<u32>,
     /// Elements holding at least one point, in increasing id.
@@ -24,7 +26,7 @@ pub struct Located<const D: usize> {
 
 impl<const D: usize> Default for Located<D> {
     fn default() -> Self {
-        Self { elem: Vec::new(), shape: Vec::new(), order: Vec::new(), active: Vec::new(), start: Vec::new() }
+        Self { elem: Vec::new(), xi: Vec::new(), order: Vec::new(), active: Vec::new(), start: Vec::new() }
     }
 }
 
@@ -39,19 +41,19 @@ pub struct Outside {
 pub fn locate<const D: usize>(mesh: &Mesh<D>, x: &[[f64; D]], out: &mut Located<D>) -> Result<(), Outside> {
     let n = x.len();
     out.elem.resize(n, 0);
-    out.shape.resize(n, Shape::default());
+    out.xi.resize(n, [0.0; D]);
     let found: Result<(), Outside> =
-        out.elem.par_iter_mut().zip(out.shape.par_iter_mut()).enumerate().try_for_each(|(p, (e, s))| match mesh.locate(x[p]) {
-            Some((el, sh)) => {
+        out.elem.par_iter_mut().zip(out.xi.par_iter_mut()).enumerate().try_for_each(|(p, (e, s))| match mesh.find(x[p]) {
+            Some((el, xi)) => {
                 *e = el;
-                *s = sh;
+                *s = xi;
                 Ok(())
             }
             None => Err(Outside { particle: p, x: pad(x[p]) }),
         });
     if found.is_err() {
         // Report the first point (in storage order) that left, whichever thread saw one first.
-        let p = (0..n).find(|&p| mesh.locate(x[p]).is_none()).unwrap_or(0);
+        let p = (0..n).find(|&p| mesh.find(x[p]).is_none()).unwrap_or(0);
         return Err(Outside { particle: p, x: pad(x[p]) });
     }
     let ne = mesh.n_elements();

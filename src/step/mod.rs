@@ -155,7 +155,6 @@ pub struct Stepper<const D: usize> {
     pi: Vec<f64>,
     a_new: Vec<[f64; D]>,
     v_new: Vec<[f64; D]>,
-    slot: Vec<u32>,
     /// Nodes whose pressure in `pi` is a converged solution of the last step.
     pi_active: Vec<bool>,
     /// ‖f_int‖ of the last converged step (the force scale of the next one).
@@ -176,7 +175,6 @@ impl<const D: usize> Stepper<D> {
             pi: Vec::new(),
             a_new: Vec::new(),
             v_new: Vec::new(),
-            slot: Vec::new(),
             pi_active: Vec::new(),
             previous_internal: 0.0,
         }
@@ -301,6 +299,7 @@ impl<const D: usize> Stepper<D> {
                 particles,
                 materials: &model.materials,
                 located: &self.located,
+                pattern: &system.pattern,
                 scatter: &system.scatter,
                 mixed,
                 stabilization: self.settings.stabilization,
@@ -342,18 +341,12 @@ impl<const D: usize> Stepper<D> {
                 self.v_new[node][c] = integ.velocity(v, a, self.a_new[node][c]);
             }
         }
-        self.slot.clear();
-        self.slot.resize(particles.len(), 0);
-        for (s, &p) in self.located.order.iter().enumerate() {
-            self.slot[p as usize] = s as u32;
-        }
         g2p::g2p(
             model,
             particles,
             &self.located,
-            &self.slot,
-            &self.buffers.trial,
             &self.du,
+            mixed.then_some(&self.pi[..]),
             &self.a_new,
             &self.v_new,
             self.settings.pic_fraction,

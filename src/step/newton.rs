@@ -124,7 +124,7 @@ pub fn solve<const D: usize>(
                 let inertia = inp.integ.inertia(m, du[node][c], nodal.v[node][c], nodal.a[node][c]);
                 work.r[g] = f_int - f_ext + inertia;
                 if tangent {
-                    work.values[inp.pattern.diag[g]] += inp.integ.inertia_stiffness(m);
+                    work.values[inp.pattern.diag[g] as usize] += inp.integ.inertia_stiffness(m);
                 }
                 fi += f_int * f_int;
                 fe += f_ext * f_ext;
@@ -190,13 +190,15 @@ pub fn solve<const D: usize>(
         applied = 1.0;
         backtracks = 0;
         let t1 = Instant::now();
+        // The matrix last factored: `values` changes only when a tangent is assembled.
+        let a = SystemMatrix { pattern: inp.pattern, values: &work.values, symmetric: inp.symmetric };
         if tangent {
-            let a = SystemMatrix { pattern: inp.pattern, values: &work.values, symmetric: inp.symmetric };
-            rep.analysed |= solver.factor(a).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
+            rep.analysed |= solver.factor(a.clone()).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
             rep.tangents += 1;
         }
         work.rhs.iter_mut().zip(&work.r).for_each(|(b, r)| *b = -r);
-        let stats = solver.solve(&work.rhs, &mut work.delta).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
+        let stats =
+            solver.solve(&a, &work.rhs, &mut work.delta).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
         rep.linear_iterations += stats.iterations;
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             if (c as usize) < D {

@@ -87,6 +87,32 @@ impl Cube {
         None
     }
 
+    /// Shape function values at natural coordinates ξ (the products of [`ReferenceElement::reference`],
+    /// formed in the same order).
+    #[inline]
+    pub fn values<const D: usize>(xi: &[f64; D]) -> [f64; MAX_NODES] {
+        let scale = 0.5f64.powi(D as i32);
+        let mut n = [0.0; MAX_NODES];
+        for (a, n) in n.iter_mut().enumerate().take(nodes(D)) {
+            let mut v = scale;
+            for k in 0..D {
+                v *= 1.0 + sign(a, k) * xi[k];
+            }
+            *n = v;
+        }
+        n
+    }
+
+    /// Shape function a at natural coordinates ξ (the product of [`Self::values`], in its order).
+    #[inline]
+    pub fn value<const D: usize>(a: usize, xi: &[f64; D]) -> f64 {
+        let mut v = 0.5f64.powi(D as i32);
+        for k in 0..D {
+            v *= 1.0 + sign(a, k) * xi[k];
+        }
+        v
+    }
+
     /// Shape functions and spatial gradients at natural coordinates ξ.
     pub fn shape<const D: usize>(p: &[[f64; D]], xi: &[f64; D]) -> Shape<D> {
         let (n, d) = <Self as ReferenceElement<D>>::reference(xi);

@@ -62,8 +62,52 @@ impl<const D: usize> SimplexGeometry<D> {
     #[inline]
     pub fn shape(&self, x: &[f64; D]) -> Shape<D> {
         let l = self.barycentric(x);
-        let mut s = Shape::default();
-        s.n[..=D].copy_from_slice(&l[..=D]);
+        let mut xi = [0.0; D];
+        xi.copy_from_slice(&l[1..=D]);
+        self.shape_natural(&xi)
+    }
+
+    /// Natural coordinates ξ = (λ₁, …, λ_D) of x.
+    #[inline]
+    pub fn natural(&self, x: &[f64; D]) -> [f64; D] {
+        let l = self.barycentric(x);
+        let mut xi = [0.0; D];
+        xi.copy_from_slice(&l[1..=D]);
+        xi
+    }
+
+    /// Shape function values at natural coordinates ξ: N₀ = 1 − ξ₁ − … − ξ_D (subtracted in
+    /// that order, as [`Self::barycentric`] forms λ₀), N_{k+1} = ξ_k.
+    #[inline]
+    pub fn values(xi: &[f64; D]) -> [f64; MAX_NODES] {
+        let mut n = [0.0; MAX_NODES];
+        let mut l0 = 1.0;
+        for k in 0..D {
+            n[k + 1] = xi[k];
+            l0 -= xi[k];
+        }
+        n[0] = l0;
+        n
+    }
+
+    /// Shape function a at natural coordinates ξ (the same number as [`Self::values`]' entry a).
+    #[inline]
+    pub fn value(a: usize, xi: &[f64; D]) -> f64 {
+        if a == 0 {
+            let mut l0 = 1.0;
+            for v in xi {
+                l0 -= v;
+            }
+            l0
+        } else {
+            xi[a - 1]
+        }
+    }
+
+    /// Shape functions and gradients at natural coordinates ξ.
+    #[inline]
+    pub fn shape_natural(&self, xi: &[f64; D]) -> Shape<D> {
+        let mut s = Shape { n: Self::values(xi), ..Shape::default() };
         for c in 0..D {
             let mut g = -self.inv[0][c];
             for k in 1..D {
@@ -75,6 +119,13 @@ impl<const D: usize> SimplexGeometry<D> {
             s.grad[k + 1] = self.inv[k];
         }
         s
+    }
+
+    /// Natural coordinates of x if it lies in the simplex.
+    #[inline]
+    pub fn natural_inside(&self, x: &[f64; D]) -> Option<[f64; D]> {
+        let l = self.barycentric(x);
+        l[..=D].iter().all(|&l| l >= -INSIDE_TOL).then(|| std::array::from_fn(|k| l[k + 1]))
     }
 
     #[inline]
