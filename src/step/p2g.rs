@@ -9,10 +9,16 @@
 //! Fixed components get zero velocity and acceleration. A node is active when it belongs to an
 //! element holding points and carries more than a round-off share of mass; only active nodes have
 //! unknowns.
+//!
+//! The sums are gathered per node, in parallel: node I takes its elements in increasing order
+//! and their points in their grouped order, which is the order in which a single loop over the
+//! grouped points would add into I — so the result is the same bit for bit with any number of
+//! threads.
 
 use super::locate::Located;
 use crate::grid::Mesh;
 use crate::particles::Particles;
+use rayon::prelude::*;
 
 #[derive(Clone, Debug)]
 pub struct NodalFields<const D: usize> {
@@ -57,23 +63,44 @@ pub fn p2g<const D: usize>(
     out.f_ext.clear();
     out.f_ext.extend_from_slice(nodal_forces);
     let nne = mesh.kind.nodes();
-    for &p in &located.order {
-        let p = p as usize;
-        let nodes = mesh.element(located.elem[p] as usize);
-        let s = &located.shape[p];
-        let m = particles.mass[p];
-        for a in 0..nne {
-            let i = nodes[a] as usize;
-            let w = s.n[a] * m;
-            out.mass[i] += w;
-            out.pi[i] += w * particles.mean_stress[p];
-            for c in 0..D {
-                out.v[i][c] += w * particles.v[p][c];
-                out.a[i][c] += w * particles.a[p][c];
-                out.f_ext[i][c] += w * gravity[c];
-            }
+    // Node → (active element, local node), in increasing element order.
+    let mut start = vec![0u32; nn + 1];
+    for &e in &located.active {
+        for &i in mesh.element(e as usize) {
+            start[i as usize + 1] += 1;
         }
     }
+    for i in 0..nn {
+        start[i + 1] += start[i];
+    }
+    let mut incident = vec![(0u32, 0u8); start[nn] as usize];
+    let mut fill = start.clone();
+    for (k, &e) in located.active.iter().enumerate() {
+        for (a, &i) in mesh.element(e as usize).iter().enumerate() {
+            incident[fill[i as usize] as usize] = (k as u32, a as u8);
+            fill[i as usize] += 1;
+        }
+    }
+    drop(fill);
+    debug_assert!(nne <= u8::MAX as usize);
+    (&mut out.mass, &mut out.pi, &mut out.v, &mut out.a, &mut out.f_ext).into_par_iter().enumerate().with_min_len(256).for_each(
+        |(i, (mass, pi, v, acc, f_ext))| {
+            for &(k, a) in &incident[start[i] as usize..start[i + 1] as usize] {
+                let k = k as usize;
+                for &p in &located.order[located.start[k] as usize..located.start[k + 1] as usize] {
+                    let p = p as usize;
+                    let w = mesh.value(a as usize, &located.xi[p]) * particles.mass[p];
+                    *mass += w;
+                    *pi += w * particles.mean_stress[p];
+                    for c in 0..D {
+                        v[c] += w * particles.v[p][c];
+                        acc[c] += w * particles.a[p][c];
+                        f_ext[c] += w * gravity[c];
+                    }
+                }
+            }
+        },
+    );
     let m_ref = particles.mass.iter().cloned().fold(0.0, f64::max) * EMPTY_NODE;
     out.active.clear();
     out.active.resize(nn, false);
