@@ -4,10 +4,11 @@
 //! Drucker-Prager sand, with the direct (and optionally the Krylov) solver.
 //!
 //! Reported per size: unknowns, points, Newton iterations per step, P2G and G2P per step,
-//! assembly (residual + tangent) per Newton pass, linear solve per Newton iteration, and points
-//! processed per second by the assembly, and the memory per point: the peak of the heap in use
-//! during the measurement (model, points, step buffers, matrix and factorisation) over the
-//! points, counted by [`CountingAllocator`] (the `talus` binary's allocator). Medians over the
+//! assembly (residual + tangent) per Newton pass, linear solve per Newton iteration, the whole
+//! step, points processed per second by the assembly, and the memory per point: the peak of the
+//! heap in use during the measurement (model, points, step buffers, matrix and factorisation)
+//! over the points, counted by [`CountingAllocator`] (the `talus` binary's allocator), less the
+//! fixed workspace the dense kernels keep after a first solve (printed once). Medians over the
 //! timed steps (the first step, which also builds the pattern and the symbolic factorisation, is
 //! reported separately).
 
@@ -38,6 +39,8 @@ pub struct BenchRow {
     pub assemble_s: f64,
     pub solve_s: f64,
     pub g2p_s: f64,
+    /// Whole step (all phases).
+    pub step_s: f64,
     pub points_per_s: f64,
     /// Peak heap in use during the measurement, per point (bytes; None without the counting
     /// allocator).
@@ -113,6 +116,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
     let failed = |e| anyhow::anyhow!("benchmark {n}^{D} {law}, dt = {dt:e} s: {e}");
     let first = st.step(&model, &mut p, dt).map_err(failed)?;
     let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) = (vec![], vec![], vec![], vec![], vec![], vec![]);
+    let mut total = vec![];
     let mut unknowns = first.unknowns;
     for _ in 0..steps {
         let r = st.step(&model, &mut p, dt).map_err(failed)?;
@@ -122,6 +126,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         asm.push(r.times.assemble / passes);
         sol.push(r.times.solve / (r.newton.iterations.max(1)) as f64);
         g2p.push(r.times.g2p);
+        total.push(r.times.total());
         pps.push(p.len() as f64 * passes / r.times.assemble);
         unknowns = r.unknowns;
     }
@@ -141,6 +146,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         assemble_s: median(asm),
         solve_s: median(sol),
         g2p_s: median(g2p),
+        step_s: median(total),
         points_per_s: median(pps),
         bytes_per_point: heap0.map(|h| (PEAK.load(Ordering::Relaxed) - h) as f64 / p.len() as f64),
     })
@@ -232,7 +238,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
     let grid = if dim == 2 { "T3 grids with 3 points per triangle, 1 m square" } else { "H8 grids with 8 points per cell, 1 m cube" };
     println!("talus bench — {} threads, Newmark, {grid}, E = 5 MPa", rayon::current_num_threads());
     println!(
-        "{:>7} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8} {:>9} {:>11} {:>11} {:>9} {:>11} {:>9}",
+        "{:>7} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8} {:>9} {:>11} {:>11} {:>9} {:>7} {:>11} {:>9}",
         "dt s",
         "cells",
         "law",
@@ -244,6 +250,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         "asm ms/pass",
         "solve ms/it",
         "g2p ms",
+        "step s",
         "points/s",
         "B/point"
     );
@@ -257,7 +264,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
                 for &s in &solvers {
                     let r = if dim == 2 { measure::<2>(n, law, s, steps, dt)? } else { measure::<3>(n, law, s, steps, dt)? };
                     println!(
-                        "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>11.3e} {:>9.0}",
+                        "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>7.3} {:>11.3e} {:>9.0}",
                         dt,
                         format!("{n}{}", if dim == 2 { "²" } else { "³" }),
                         r.law,
@@ -269,6 +276,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
                         r.assemble_s * 1e3,
                         r.solve_s * 1e3,
                         r.g2p_s * 1e3,
+                        r.step_s,
                         r.points_per_s,
                         r.bytes_per_point.unwrap_or(f64::NAN)
                     );

@@ -2,30 +2,31 @@
 //! for the machine is refused with a clear error instead of aborting half-way (a 4.9e7-cell
 //! grid once asked for 4.7 GB and was killed).
 //!
-//! bytes ≈ points × P_D + nodes × N_D + elements × E_D: the points with their trial states and
-//! tangents; per node the coordinates, fixity, nodal fields and equations; per element the
-//! connectivity, location bins and matrix blocks. The constants are fitted to the peak heap of
-//! the quick column (7,200 and 1,800 points, a grid three times taller), the cantilever and the
-//! 3D quarter column on hexahedra and tetrahedra (counted by `tests/footprint.rs`, which holds the
-//! estimate within a factor of two of those peaks) and rounded up: 2D 750 B per point, 200 per
-//! node, 220 per element; 3D 2.7 kB, 100, 130. The bench's fully active 3D grid (2.7 kB per point
-//! at 8 points per hexahedron) agrees. Not covered: `solver.linear_solver = "iterative"`, whose
+//! bytes ≈ points × P_D + nodes × N_D + elements × E_D: the points with their history; per node
+//! the coordinates, fixity, nodal fields, equations and sparse-matrix columns; per element the
+//! connectivity, location bins and scatter offsets. The constants are fitted to the peak heap of
+//! the quick column (7,200 and 1,800 points, a grid three times taller), the cantilever, the 3D
+//! quarter column on hexahedra and tetrahedra (counted by `tests/footprint.rs`, which holds the
+//! estimate within a factor of two of those peaks) and the bench's fully active 3D grid of 10⁶
+//! points (935 B per point), and rounded up by a fifth: 2D 470 B per point, 290 per node, 180
+//! per element; 3D 1,000, 560, 100. Not covered: `solver.linear_solver = "iterative"`, whose
 //! Krylov scratch (5,000 iterations allowed) took 77 MB on the 1,920-point cantilever where the
 //! default `auto` took 2.4 MB.
 
 /// Peak heap bytes per material point, mesh node and element.
 const fn per_point(dim: usize) -> f64 {
-    if dim == 2 { 800.0 } else { 2800.0 }
+    if dim == 2 { 470.0 } else { 1000.0 }
 }
 const fn per_node(dim: usize) -> f64 {
-    if dim == 2 { 200.0 } else { 120.0 }
+    if dim == 2 { 290.0 } else { 560.0 }
 }
 const fn per_element(dim: usize) -> f64 {
-    if dim == 2 { 250.0 } else { 150.0 }
+    if dim == 2 { 180.0 } else { 100.0 }
 }
 
-/// What faer's conjugate gradient sets aside on its first use in a process (measured: 75 MB on
-/// the cantilever whatever its size); only symmetric systems take that path.
+/// What faer's conjugate gradient sets aside on its first use in a thread (the dense kernels'
+/// workspace, twice the L3 cache: 75 MB here, whatever the problem's size); only symmetric
+/// systems take that path.
 const CG_SCRATCH: f64 = 80e6;
 
 /// Estimated peak heap bytes of a run; `symmetric`: its systems are symmetric (irreducible, every
