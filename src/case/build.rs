@@ -254,7 +254,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Bodies.
     c.require(!s.bodies.is_empty(), "bodies", "[]", "define at least one body")?;
     let mut particles = Particles::default();
-    let mut body_names = Vec::new();
+    let mut body_names: Vec<String> = Vec::new();
+    let mut shapes: Vec<BodyShape<D>> = Vec::new();
     let mut points_bound = 0.0;
     for (i, b) in s.bodies.iter().enumerate() {
         let key = |k: &str| format!("bodies[{i}].{k}");
@@ -320,9 +321,24 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         fits(&key("points_per_cell"), &ppc, points_bound)?;
         let seeds = seed_points(&shape, g.cell_size, ppc, kind, diagonal).map_err(|m| c.err(key("shape"), &shape, m))?;
         c.require(particles.len() + seeds.len() <= u32::MAX as usize / 2, &key("points_per_cell"), ppc, "too many material points")?;
+        let this = if name.is_empty() { format!("body{i}") } else { name.clone() };
+        // Bodies must not overlap: a point of either inside the other would be material counted
+        // twice (two overlapping columns once weighed 88 kg/m where 66 were meant).
+        for (j, other) in shapes.iter().enumerate() {
+            let mine = seeds.iter().filter(|s| other.contains(&s.x)).count();
+            let theirs = (0..particles.len()).filter(|&p| particles.body[p] as usize == j && shape.contains(&particles.x[p])).count();
+            if mine + theirs > 0 {
+                return Err(c.err(
+                    key("shape"),
+                    &this,
+                    format!("overlaps bodies[{j}] (\"{}\"): {} material points lie inside both; bodies must not overlap", body_names[j], mine + theirs),
+                ));
+            }
+        }
         let density = model.materials[mi].density;
         particles.add_body(&seeds, density, velocity, mi as u16, i as u16);
-        body_names.push(if name.is_empty() { format!("body{i}") } else { name.clone() });
+        body_names.push(this);
+        shapes.push(shape);
     }
 
     // Solver.

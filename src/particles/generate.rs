@@ -45,6 +45,39 @@ impl<const D: usize> BodyShape<D> {
         }
     }
 
+    /// Whether x lies strictly inside the shape (a point on its surface does not: bodies that
+    /// touch along a face do not overlap).
+    pub fn contains(&self, x: &[f64; D]) -> bool {
+        match self {
+            BodyShape::Box { min, max } => (0..D).all(|k| x[k] > min[k] && x[k] < max[k]),
+            BodyShape::Polygon { vertices } => {
+                // Even-odd rule: a ray from x along +x crosses the boundary an odd number of times.
+                let mut inside = false;
+                let n = vertices.len();
+                for i in 0..n {
+                    let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+                    if (a[1] > x[1]) != (b[1] > x[1]) {
+                        let cross = a[0] + (x[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                        if x[0] < cross {
+                            inside = !inside;
+                        }
+                    }
+                }
+                inside
+            }
+            BodyShape::Cylinder { base, axis, radius, height, sector } => {
+                let (p, q) = ((axis + 1) % 3, (axis + 2) % 3);
+                let s = x[*axis] - base[*axis];
+                let (dp, dq) = (x[p] - base[p], x[q] - base[q]);
+                let r = dp.hypot(dq);
+                let tau = std::f64::consts::TAU;
+                // The angle brought into [θ₀, θ₀ + 2π).
+                let t = sector[0] + (dq.atan2(dp) - sector[0]).rem_euclid(tau);
+                s > 0.0 && s < *height && r < *radius && (t < sector[1] || sector[1] - sector[0] >= tau)
+            }
+        }
+    }
+
     /// Axis-aligned bounding box.
     pub fn bounds(&self) -> ([f64; D], [f64; D]) {
         match self {
@@ -300,6 +333,28 @@ mod tests {
         assert!((vol - 3.0).abs() < 1e-12);
         assert!(pts.iter().all(|s| !(s.x[0] > 1.0 && s.x[1] > 1.0)), "a point outside the L");
         assert!(triangulate(&[[0.0, 0.0], [1.0, 1.0], [1.0, 0.0], [0.0, 1.0]]).is_err(), "bow-tie accepted");
+    }
+
+    #[test]
+    fn every_seed_lies_inside_its_shape_and_outside_a_neighbour() {
+        // A body's own points are inside it; a body touching it along a face holds none of them.
+        let a = BodyShape::Box { min: [0.0, 0.0], max: [0.3, 0.2] };
+        let b = BodyShape::Box { min: [0.3, 0.0], max: [0.5, 0.2] };
+        let l = BodyShape::Polygon { vertices: vec![[0.0, 0.2], [0.3, 0.2], [0.3, 0.5], [0.15, 0.35], [0.0, 0.5]] };
+        for (shape, others) in [(&a, [&b, &l]), (&b, [&a, &l]), (&l, [&a, &b])] {
+            let seeds = seed_points(shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
+            assert!(seeds.iter().all(|s| shape.contains(&s.x)));
+            assert!(others.iter().all(|o| seeds.iter().all(|s| !o.contains(&s.x))));
+        }
+        // The notch of the polygon (above its re-entrant vertex) is outside it.
+        assert!(!l.contains(&[0.15, 0.45]) && l.contains(&[0.15, 0.3]));
+        // A quarter cylinder about z: inside radially, axially and in its sector only.
+        let c = BodyShape::Cylinder { base: [0.0; 3], axis: 2, radius: 0.1, height: 0.2, sector: [0.0, std::f64::consts::FRAC_PI_2] };
+        let seeds = seed_points(&c, 0.02, 8, ElementKind::Hex8, Diagonal::Right).unwrap();
+        assert!(seeds.iter().all(|s| c.contains(&s.x)));
+        assert!(!c.contains(&[-0.01, 0.05, 0.1]) && !c.contains(&[0.05, 0.05, 0.21]) && !c.contains(&[0.08, 0.08, 0.1]));
+        let whole = BodyShape::Cylinder { base: [0.0; 3], axis: 2, radius: 0.1, height: 0.2, sector: [0.0, std::f64::consts::TAU] };
+        assert!(whole.contains(&[-0.05, -0.05, 0.1]));
     }
 
     #[test]
