@@ -152,7 +152,10 @@ fn overlapping_bodies_are_an_error_naming_both() {
     let with = |second: &str| format!("{BASE}\n[[bodies]]\nname = \"cap\"\nmaterial = \"sand\"\n{second}\n");
     let load = |text: &str| Case::from_str(text, Path::new("case.toml"), &[]).and_then(|c| build::<2>(&c).map(|b| b.particles.len()));
     // A second rectangle overlapping the first (by a 0.05 m strip), and a polygon inside it.
-    for second in ["shape = \"rectangle\"\nmin = [0.35, 0.1]\nmax = [0.6, 0.4]", "shape = \"polygon\"\nvertices = [[0.25, 0.05], [0.35, 0.05], [0.3, 0.2]]"] {
+    for second in [
+        "shape = \"rectangle\"\nmin = [0.35, 0.1]\nmax = [0.6, 0.4]",
+        "shape = \"polygon\"\nvertices = [[0.25, 0.05], [0.35, 0.05], [0.3, 0.2]]",
+    ] {
         let e = load(&with(second)).expect_err(second).to_string();
         for part in ["case.toml", "bodies[1].shape", "cap", "overlaps bodies[0]", "body0"] {
             assert!(e.contains(part), "{second}: error lacks {part:?}: {e}");

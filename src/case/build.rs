@@ -12,8 +12,8 @@ use crate::math::dim::{AXES, side_names};
 use crate::measure::column::ColumnGeometry;
 use crate::model::Model;
 use crate::output::vtu::{ParticleField, SnapshotFormat};
-use crate::particles::Particles;
 use crate::particles::generate::{BodyShape, seed_points};
+use crate::particles::{InitialVelocity, Particles};
 use crate::simulation::StepControl;
 use crate::step::{StepSettings, TimeScheme};
 
@@ -94,6 +94,42 @@ impl Checker<'_> {
     fn velocity<const D: usize>(&self, key: &str, v: &[f64]) -> Result<[f64; D], CaseError> {
         if v.is_empty() { Ok([0.0; D]) } else { self.vector(key, v) }
     }
+}
+
+/// A body's velocity field from its keys `velocity`, `angular_velocity`, `velocity_gradient` and
+/// `centre`.
+fn initial_velocity<const D: usize>(
+    c: &Checker<'_>,
+    key: &dyn Fn(&str) -> String,
+    uniform: [f64; D],
+    m: BodyMotion<'_>,
+    shape: &BodyShape<D>,
+) -> Result<InitialVelocity<D>, CaseError> {
+    let mut angular = [0.0; 3];
+    if !m.angular_velocity.is_empty() {
+        let n = if D == 2 { 1 } else { 3 };
+        let what = if D == 2 { "needs 1 component in 2D (about the out-of-plane axis)" } else { "needs 3 components in 3D" };
+        c.require(m.angular_velocity.len() == n, &key("angular_velocity"), m.angular_velocity, what)?;
+        c.finite(&key("angular_velocity"), m.angular_velocity)?;
+        angular[3 - n..].copy_from_slice(m.angular_velocity);
+    }
+    let mut gradient = [[0.0; D]; D];
+    if !m.velocity_gradient.is_empty() {
+        let k = key("velocity_gradient");
+        let ok = m.velocity_gradient.len() == D && m.velocity_gradient.iter().all(|row| row.len() == D);
+        c.require(ok, &k, m.velocity_gradient, &format!("needs {D} rows of {D} components"))?;
+        for (i, row) in m.velocity_gradient.iter().enumerate() {
+            c.finite(&k, row)?;
+            gradient[i].copy_from_slice(row);
+        }
+    }
+    let centre = if m.centre.is_empty() {
+        let (lo, hi) = shape.bounds();
+        std::array::from_fn(|k| 0.5 * (lo[k] + hi[k]))
+    } else {
+        c.vector(&key("centre"), m.centre)?
+    };
+    Ok(InitialVelocity { uniform, angular, gradient, centre })
 }
 
 /// The dimension of a case: the number of components of `grid.min` (2 or 3).
@@ -260,18 +296,18 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     for (i, b) in s.bodies.iter().enumerate() {
         let key = |k: &str| format!("bodies[{i}].{k}");
         let (name, material, shape, ppc, velocity): (_, _, BodyShape<D>, _, _) = match b {
-            BodySpec::Rectangle { name, material, min, max, points_per_cell, velocity } => {
+            BodySpec::Rectangle { name, material, min, max, points_per_cell, velocity, .. } => {
                 let lo: [f64; D] = c.vector(&key("min"), min)?;
                 let hi: [f64; D] = c.vector(&key("max"), max)?;
                 c.require((0..D).all(|k| hi[k] > lo[k]), &key("max"), max, "must exceed min along every axis")?;
                 (name, material, BodyShape::Box { min: lo, max: hi }, points_per_cell, velocity)
             }
-            BodySpec::Polygon { name, material, vertices, points_per_cell, velocity } => {
+            BodySpec::Polygon { name, material, vertices, points_per_cell, velocity, .. } => {
                 c.require(D == 2, &key("shape"), "polygon", "a polygon body needs a 2D grid (in 3D use box or cylinder)")?;
                 c.require(vertices.iter().all(|v| v.iter().all(|x| x.is_finite())), &key("vertices"), vertices, "must be finite")?;
                 (name, material, BodyShape::Polygon { vertices: vertices.clone() }, points_per_cell, velocity)
             }
-            BodySpec::Cylinder { name, material, base, axis, radius, height, sector, points_per_cell, velocity } => {
+            BodySpec::Cylinder { name, material, base, axis, radius, height, sector, points_per_cell, velocity, .. } => {
                 c.require(D == 3, &key("shape"), "cylinder", "a cylinder body needs a 3D grid")?;
                 let base: [f64; D] = c.vector(&key("base"), base)?;
                 c.positive(&key("radius"), *radius)?;
@@ -331,12 +367,21 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 return Err(c.err(
                     key("shape"),
                     &this,
-                    format!("overlaps bodies[{j}] (\"{}\"): {} material points lie inside both; bodies must not overlap", body_names[j], mine + theirs),
+                    format!(
+                        "overlaps bodies[{j}] (\"{}\"): {} material points lie inside both; bodies must not overlap",
+                        body_names[j],
+                        mine + theirs
+                    ),
                 ));
             }
         }
+        let field = initial_velocity(&c, &key, velocity, b.motion(), &shape)?;
         let density = model.materials[mi].density;
+        let first = particles.len();
         particles.add_body(&seeds, density, velocity, mi as u16, i as u16);
+        for p in first..particles.len() {
+            particles.v[p] = field.at(&particles.x[p]);
+        }
         body_names.push(this);
         shapes.push(shape);
     }

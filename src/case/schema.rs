@@ -149,6 +149,16 @@ pub enum BodySpec {
         /// Initial velocity (m/s); default at rest.
         #[serde(default)]
         velocity: Vec<f64>,
+        /// ω (rad/s): v += ω × (x − centre); one number in 2D, three in 3D.
+        #[serde(default)]
+        angular_velocity: Vec<f64>,
+        /// L (1/s), one row per axis: v += L (x − centre).
+        #[serde(default)]
+        velocity_gradient: Vec<Vec<f64>>,
+        /// Centre of `angular_velocity` and `velocity_gradient` (m); default the centre of the
+        /// body's bounding box.
+        #[serde(default)]
+        centre: Vec<f64>,
     },
     /// A simple polygon (2D).
     Polygon {
@@ -160,6 +170,16 @@ pub enum BodySpec {
         points_per_cell: Option<usize>,
         #[serde(default)]
         velocity: Vec<f64>,
+        /// ω (rad/s): v += ω × (x − centre); one number in 2D, three in 3D.
+        #[serde(default)]
+        angular_velocity: Vec<f64>,
+        /// L (1/s), one row per axis: v += L (x − centre).
+        #[serde(default)]
+        velocity_gradient: Vec<Vec<f64>>,
+        /// Centre of `angular_velocity` and `velocity_gradient` (m); default the centre of the
+        /// body's bounding box.
+        #[serde(default)]
+        centre: Vec<f64>,
     },
     /// A circular cylinder (3D): centre of the base, axis, radius and height.
     Cylinder {
@@ -179,10 +199,39 @@ pub enum BodySpec {
         points_per_cell: Option<usize>,
         #[serde(default)]
         velocity: Vec<f64>,
+        /// ω (rad/s): v += ω × (x − centre); one number in 2D, three in 3D.
+        #[serde(default)]
+        angular_velocity: Vec<f64>,
+        /// L (1/s), one row per axis: v += L (x − centre).
+        #[serde(default)]
+        velocity_gradient: Vec<Vec<f64>>,
+        /// Centre of `angular_velocity` and `velocity_gradient` (m); default the centre of the
+        /// body's bounding box.
+        #[serde(default)]
+        centre: Vec<f64>,
     },
 }
 
+/// A body's initial velocity field beyond the uniform `velocity`:
+/// v(x) = velocity + ω × (x − centre) + L (x − centre).
+#[derive(Clone, Copy, Debug)]
+pub struct BodyMotion<'a> {
+    pub angular_velocity: &'a [f64],
+    pub velocity_gradient: &'a [Vec<f64>],
+    pub centre: &'a [f64],
+}
+
 impl BodySpec {
+    pub fn motion(&self) -> BodyMotion<'_> {
+        match self {
+            BodySpec::Rectangle { angular_velocity, velocity_gradient, centre, .. }
+            | BodySpec::Polygon { angular_velocity, velocity_gradient, centre, .. }
+            | BodySpec::Cylinder { angular_velocity, velocity_gradient, centre, .. } => {
+                BodyMotion { angular_velocity, velocity_gradient, centre }
+            }
+        }
+    }
+
     /// Points per element as the case gives it (None: the default).
     pub fn points_per_cell(&self) -> Option<usize> {
         match self {

@@ -95,3 +95,31 @@ impl<const D: usize> Particles<D> {
         }
     }
 }
+
+/// A body's initial velocity field, v(x) = v₀ + ω × (x − c) + L (x − c): uniform, rigid rotation
+/// about c (in 2D ω is the out-of-plane component: ω × r = ω (−r_y, r_x)), and any linear field
+/// (L the velocity gradient; a skew L is a rotation too).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialVelocity<const D: usize> {
+    pub uniform: [f64; D],
+    /// ω (rad/s); in 2D only the last component is used.
+    pub angular: [f64; 3],
+    pub gradient: [[f64; D]; D],
+    pub centre: [f64; D],
+}
+
+impl<const D: usize> InitialVelocity<D> {
+    pub fn at(&self, x: &[f64; D]) -> [f64; D] {
+        let mut r = [0.0; 3];
+        for k in 0..D {
+            r[k] = x[k] - self.centre[k];
+        }
+        let w = self.angular;
+        let spin = if D == 2 {
+            [-w[2] * r[1], w[2] * r[0], 0.0]
+        } else {
+            [w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]]
+        };
+        std::array::from_fn(|i| self.uniform[i] + spin[i] + (0..D).map(|j| self.gradient[i][j] * r[j]).sum::<f64>())
+    }
+}
