@@ -165,3 +165,12 @@ fn overlapping_bodies_are_an_error_naming_both() {
     let n = load(&with("shape = \"rectangle\"\nmin = [0.4, 0.0]\nmax = [0.6, 0.3]")).unwrap();
     assert_eq!(n, 2 * 4 * 6 * 2 * 6);
 }
+
+#[test]
+fn a_hole_outside_its_polygon_names_the_key() {
+    let text = format!(
+        "{BASE}\n[[bodies]]\nshape = \"polygon\"\nmaterial = \"sand\"\nvertices = [[0.5, 0.0], [0.9, 0.0], [0.9, 0.4], [0.5, 0.4]]\nholes = [[[0.8, 0.3], [1.0, 0.3], [0.9, 0.45]]]\n"
+    );
+    let e = Case::from_str(&text, Path::new("case.toml"), &[]).and_then(|c| build::<2>(&c).map(|_| ())).unwrap_err().to_string();
+    assert!(e.contains("case.toml") && e.contains("bodies[1].holes") && e.contains("not inside"), "{e}");
+}

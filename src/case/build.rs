@@ -302,10 +302,15 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 c.require((0..D).all(|k| hi[k] > lo[k]), &key("max"), max, "must exceed min along every axis")?;
                 (name, material, BodyShape::Box { min: lo, max: hi }, points_per_cell, velocity)
             }
-            BodySpec::Polygon { name, material, vertices, points_per_cell, velocity, .. } => {
+            BodySpec::Polygon { name, material, vertices, holes, points_per_cell, velocity, .. } => {
                 c.require(D == 2, &key("shape"), "polygon", "a polygon body needs a 2D grid (in 3D use box or cylinder)")?;
                 c.require(vertices.iter().all(|v| v.iter().all(|x| x.is_finite())), &key("vertices"), vertices, "must be finite")?;
-                (name, material, BodyShape::Polygon { vertices: vertices.clone() }, points_per_cell, velocity)
+                let finite = holes.iter().flatten().all(|v| v.iter().all(|x| x.is_finite()));
+                c.require(finite, &key("holes"), holes, "must be finite")?;
+                if let Err(m) = crate::particles::generate::with_holes(vertices, holes) {
+                    return Err(c.err(key("holes"), holes, m));
+                }
+                (name, material, BodyShape::Polygon { vertices: vertices.clone(), holes: holes.clone() }, points_per_cell, velocity)
             }
             BodySpec::Cylinder { name, material, base, axis, radius, height, sector, points_per_cell, velocity, .. } => {
                 c.require(D == 3, &key("shape"), "cylinder", "a cylinder body needs a 3D grid")?;

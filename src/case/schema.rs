@@ -160,12 +160,15 @@ pub enum BodySpec {
         #[serde(default)]
         centre: Vec<f64>,
     },
-    /// A simple polygon (2D).
+    /// A simple polygon (2D), optionally with holes.
     Polygon {
         #[serde(default)]
         name: String,
         material: String,
         vertices: Vec<[f64; 2]>,
+        /// Polygons cut out of it (inside it, apart from each other).
+        #[serde(default)]
+        holes: Vec<Vec<[f64; 2]>>,
         #[serde(default)]
         points_per_cell: Option<usize>,
         #[serde(default)]

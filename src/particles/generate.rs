@@ -9,7 +9,8 @@
 //!   (at least one), of the grid's element kind and split, so that when the body is aligned with
 //!   the grid each grid cell receives the requested number of points; otherwise the body cells
 //!   are stretched by less than half a cell over the body.
-//! - **Polygon** (2D): ear-clipping triangulation, each triangle split into m² similar triangles
+//! - **Polygon** (2D), with holes: each hole is bridged to the boundary ([`with_holes`]), the
+//!   resulting polygon triangulated by ear clipping, each triangle split into m² similar triangles
 //!   with m = ⌈longest edge / h⌉, and a triangle rule in each.
 //! - **Cylinder** (3D), or a sector θ₀ ≤ θ ≤ θ₁ of one (a quarter for a model with two symmetry
 //!   planes): polar cells (r, θ, z) of about h — n_r = round(R/h) rings, ⌈(θ₁ − θ₀) r/h⌉ sectors
@@ -27,8 +28,9 @@ use crate::with_family;
 pub enum BodyShape<const D: usize> {
     /// An axis-aligned box (a rectangle in 2D).
     Box { min: [f64; D], max: [f64; D] },
-    /// A simple polygon (2D only), vertices in either orientation.
-    Polygon { vertices: Vec<[f64; 2]> },
+    /// A simple polygon (2D only), vertices in either orientation, with holes (simple polygons
+    /// inside it, apart from each other).
+    Polygon { vertices: Vec<[f64; 2]>, holes: Vec<Vec<[f64; 2]>> },
     /// A circular cylinder (3D only): centre of its base, axis (0: x, 1: y, 2: z), radius,
     /// height along the axis, and the sector [θ₀, θ₁] it covers (radians, measured from the next
     /// axis after `axis` towards the one after that: from x towards y for a z axis).
@@ -40,7 +42,9 @@ impl<const D: usize> BodyShape<D> {
     pub fn measure(&self) -> f64 {
         match self {
             BodyShape::Box { min, max } => (0..D).map(|k| max[k] - min[k]).product(),
-            BodyShape::Polygon { vertices } => polygon_area(vertices).abs(),
+            BodyShape::Polygon { vertices, holes } => {
+                polygon_area(vertices).abs() - holes.iter().map(|h| polygon_area(h).abs()).sum::<f64>()
+            }
             BodyShape::Cylinder { radius, height, sector, .. } => 0.5 * (sector[1] - sector[0]) * radius * radius * height,
         }
     }
@@ -50,20 +54,9 @@ impl<const D: usize> BodyShape<D> {
     pub fn contains(&self, x: &[f64; D]) -> bool {
         match self {
             BodyShape::Box { min, max } => (0..D).all(|k| x[k] > min[k] && x[k] < max[k]),
-            BodyShape::Polygon { vertices } => {
-                // Even-odd rule: a ray from x along +x crosses the boundary an odd number of times.
-                let mut inside = false;
-                let n = vertices.len();
-                for i in 0..n {
-                    let (a, b) = (vertices[i], vertices[(i + 1) % n]);
-                    if (a[1] > x[1]) != (b[1] > x[1]) {
-                        let cross = a[0] + (x[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                        if x[0] < cross {
-                            inside = !inside;
-                        }
-                    }
-                }
-                inside
+            BodyShape::Polygon { vertices, holes } => {
+                let x2 = [x[0], x[1.min(D - 1)]];
+                inside_polygon(vertices, &x2) && !holes.iter().any(|h| inside_polygon(h, &x2))
             }
             BodyShape::Cylinder { base, axis, radius, height, sector } => {
                 let (p, q) = ((axis + 1) % 3, (axis + 2) % 3);
@@ -82,7 +75,7 @@ impl<const D: usize> BodyShape<D> {
     pub fn bounds(&self) -> ([f64; D], [f64; D]) {
         match self {
             BodyShape::Box { min, max } => (*min, *max),
-            BodyShape::Polygon { vertices } => {
+            BodyShape::Polygon { vertices, .. } => {
                 let mut lo = [f64::INFINITY; D];
                 let mut hi = [f64::NEG_INFINITY; D];
                 for v in vertices {
@@ -152,13 +145,13 @@ pub fn seed_points<const D: usize>(
             });
             Ok(out)
         }
-        BodyShape::Polygon { vertices } => {
+        BodyShape::Polygon { vertices, holes } => {
             if D != 2 {
                 return Err("a polygon body needs a 2D grid".into());
             }
             let rule = triangle_rule(count)?;
             let mut out = Vec::new();
-            for t in triangulate(vertices)? {
+            for t in triangulate(&with_holes(vertices, holes)?)? {
                 let longest = (0..3).map(|i| dist(t[i], t[(i + 1) % 3])).fold(0.0, f64::max);
                 let m = ((longest / h).ceil() as usize).max(1);
                 for sub in subdivide(&t, m) {
@@ -263,6 +256,103 @@ fn subdivide(t: &[[f64; 2]; 3], m: usize) -> Vec<[[f64; 2]; 3]> {
     out
 }
 
+/// Even-odd rule: a ray from x along +x crosses the boundary an odd number of times.
+fn inside_polygon(vertices: &[[f64; 2]], x: &[f64; 2]) -> bool {
+    let mut inside = false;
+    let n = vertices.len();
+    for i in 0..n {
+        let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+        if (a[1] > x[1]) != (b[1] > x[1]) {
+            let cross = a[0] + (x[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if x[0] < cross {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// One simple (weakly simple) polygon equal to `outer` less its `holes`: each hole, taken by
+/// decreasing rightmost x, is joined to the boundary by a bridge from its rightmost vertex M to a
+/// vertex P of the boundary that M sees (Eberly's construction: the ray from M along +x meets the
+/// boundary's nearest edge at I; P is that edge's end of larger x unless a reflex vertex lies in
+/// the triangle M I P, then the one of those closest in angle to the ray), and the boundary goes
+/// P → the hole, reversed, from M round to M → P. Ear clipping then triangulates it.
+pub fn with_holes(outer: &[[f64; 2]], holes: &[Vec<[f64; 2]>]) -> Result<Vec<[f64; 2]>, String> {
+    let mut poly = outer.to_vec();
+    if polygon_area(&poly) < 0.0 {
+        poly.reverse();
+    }
+    for (k, h) in holes.iter().enumerate() {
+        if h.len() < 3 || polygon_area(h) == 0.0 {
+            return Err(format!("hole {k} needs at least 3 vertices and an area"));
+        }
+        if !h.iter().all(|v| inside_polygon(outer, v)) {
+            return Err(format!("hole {k} is not inside the polygon"));
+        }
+        for (j, o) in holes.iter().enumerate().take(k) {
+            if h.iter().any(|v| inside_polygon(o, v)) || o.iter().any(|v| inside_polygon(h, v)) {
+                return Err(format!("holes {j} and {k} overlap"));
+            }
+        }
+    }
+    let rightmost = |h: &[[f64; 2]]| (0..h.len()).max_by(|&a, &b| h[a][0].total_cmp(&h[b][0])).unwrap();
+    let mut order: Vec<usize> = (0..holes.len()).collect();
+    order.sort_by(|&a, &b| holes[b][rightmost(&holes[b])][0].total_cmp(&holes[a][rightmost(&holes[a])][0]));
+    let cross = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    for k in order {
+        let mut hole = holes[k].clone();
+        if polygon_area(&hole) > 0.0 {
+            hole.reverse();
+        }
+        let im = rightmost(&hole);
+        let m = hole[im];
+        // Nearest crossing of the ray y = m_y, x ≥ m_x with the boundary.
+        let n = poly.len();
+        let mut best: Option<(f64, usize)> = None;
+        for i in 0..n {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            if (a[1] - m[1]) * (b[1] - m[1]) > 0.0 || a[1] == b[1] {
+                continue;
+            }
+            let x = a[0] + (m[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+            if x >= m[0] && best.is_none_or(|(bx, _)| x < bx) {
+                best = Some((x, i));
+            }
+        }
+        let (ix, edge) = best.ok_or_else(|| format!("hole {k} is not inside the polygon"))?;
+        let (ea, eb) = (edge, (edge + 1) % n);
+        let mut ip = if poly[ea][0] > poly[eb][0] { ea } else { eb };
+        let i_pt = [ix, m[1]];
+        let p = poly[ip];
+        // Reflex vertices inside the triangle M, I, P block the view: take the one closest in
+        // angle to the ray.
+        let mut best_angle = f64::INFINITY;
+        for j in 0..n {
+            let (prev, v, next) = (poly[(j + n - 1) % n], poly[j], poly[(j + 1) % n]);
+            if j == ip || cross(prev, v, next) >= 0.0 {
+                continue;
+            }
+            let (s1, s2, s3) = (cross(m, i_pt, v), cross(i_pt, p, v), cross(p, m, v));
+            let inside = (s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0);
+            if inside {
+                let angle = (v[1] - m[1]).abs().atan2(v[0] - m[0]);
+                if angle < best_angle {
+                    best_angle = angle;
+                    ip = j;
+                }
+            }
+        }
+        let mut spliced = Vec::with_capacity(n + hole.len() + 2);
+        spliced.extend_from_slice(&poly[..=ip]);
+        spliced.extend((0..=hole.len()).map(|t| hole[(im + t) % hole.len()]));
+        spliced.push(poly[ip]);
+        spliced.extend_from_slice(&poly[ip + 1..]);
+        poly = spliced;
+    }
+    Ok(poly)
+}
+
 /// Ear-clipping triangulation of a simple polygon (counter-clockwise triangles).
 pub fn triangulate(vertices: &[[f64; 2]]) -> Result<Vec<[[f64; 2]; 3]>, String> {
     if vertices.len() < 3 {
@@ -328,7 +418,8 @@ mod tests {
     fn polygon_volume_is_exact() {
         // An L-shape (non-convex) given clockwise.
         let l = vec![[0.0, 0.0], [0.0, 2.0], [1.0, 2.0], [1.0, 1.0], [2.0, 1.0], [2.0, 0.0]];
-        let pts = seed_points::<2>(&BodyShape::Polygon { vertices: l.clone() }, 0.3, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
+        let pts = seed_points::<2>(&BodyShape::Polygon { vertices: l.clone(), holes: vec![] }, 0.3, 6, ElementKind::Tri3, Diagonal::Right)
+            .unwrap();
         let vol: f64 = pts.iter().map(|s| s.volume).sum();
         assert!((vol - 3.0).abs() < 1e-12);
         assert!(pts.iter().all(|s| !(s.x[0] > 1.0 && s.x[1] > 1.0)), "a point outside the L");
@@ -340,7 +431,7 @@ mod tests {
         // A body's own points are inside it; a body touching it along a face holds none of them.
         let a = BodyShape::Box { min: [0.0, 0.0], max: [0.3, 0.2] };
         let b = BodyShape::Box { min: [0.3, 0.0], max: [0.5, 0.2] };
-        let l = BodyShape::Polygon { vertices: vec![[0.0, 0.2], [0.3, 0.2], [0.3, 0.5], [0.15, 0.35], [0.0, 0.5]] };
+        let l = BodyShape::Polygon { vertices: vec![[0.0, 0.2], [0.3, 0.2], [0.3, 0.5], [0.15, 0.35], [0.0, 0.5]], holes: vec![] };
         for (shape, others) in [(&a, [&b, &l]), (&b, [&a, &l]), (&l, [&a, &b])] {
             let seeds = seed_points(shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
             assert!(seeds.iter().all(|s| shape.contains(&s.x)));
@@ -355,6 +446,36 @@ mod tests {
         assert!(!c.contains(&[-0.01, 0.05, 0.1]) && !c.contains(&[0.05, 0.05, 0.21]) && !c.contains(&[0.08, 0.08, 0.1]));
         let whole = BodyShape::Cylinder { base: [0.0; 3], axis: 2, radius: 0.1, height: 0.2, sector: [0.0, std::f64::consts::TAU] };
         assert!(whole.contains(&[-0.05, -0.05, 0.1]));
+    }
+
+    #[test]
+    fn polygons_with_holes_have_exact_volume_and_no_point_in_a_hole() {
+        let square = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let octagon = |cx: f64, cy: f64, r: f64| -> Vec<[f64; 2]> {
+            (0..8).map(|k| std::f64::consts::FRAC_PI_4 * k as f64).map(|t| [cx + r * t.cos(), cy + r * t.sin()]).collect()
+        };
+        let cases = [
+            vec![vec![[0.4, 0.4], [0.6, 0.4], [0.6, 0.6], [0.4, 0.6]]],
+            vec![octagon(0.3, 0.5, 0.15), octagon(0.7, 0.5, 0.15)],
+            // Two holes at the same height: the second bridge must see past the first.
+            vec![octagon(0.25, 0.3, 0.1), octagon(0.6, 0.3, 0.1), [[0.3, 0.7], [0.8, 0.75], [0.5, 0.85]].to_vec()],
+        ];
+        for holes in cases {
+            let shape = BodyShape::Polygon { vertices: square.clone(), holes: holes.clone() };
+            let seeds = seed_points::<2>(&shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
+            let vol: f64 = seeds.iter().map(|s| s.volume).sum();
+            // Exact up to the round-off of the triangulation (1e-12).
+            assert!((vol - shape.measure()).abs() < 1e-12, "{vol} against {}", shape.measure());
+            assert!(shape.measure() < 1.0 - 0.01);
+            assert!(seeds.iter().all(|s| shape.contains(&s.x)), "a seed outside the body or in a hole");
+            for h in &holes {
+                assert!(seeds.iter().all(|s| !inside_polygon(h, &s.x)));
+            }
+        }
+        let outside = BodyShape::Polygon { vertices: square.clone(), holes: vec![vec![[0.9, 0.9], [1.2, 0.9], [1.2, 1.2]]] };
+        assert!(seed_points::<2>(&outside, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap_err().contains("not inside"));
+        let overlapping = BodyShape::Polygon { vertices: square, holes: vec![octagon(0.4, 0.5, 0.2), octagon(0.5, 0.5, 0.2)] };
+        assert!(seed_points::<2>(&overlapping, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap_err().contains("overlap"));
     }
 
     #[test]
