@@ -6,8 +6,9 @@
 //! element order, in parallel over [`Scatter::owners`]: each task owns a range of nodes and adds
 //! exactly the entries of their columns (and rows of the residual), taking the elements in
 //! order. Every global entry is thus the same sum in the same order with any number of threads
-//! (bit for bit), the block buffer is bounded by the batch and not by the problem, and nothing
-//! is allocated per point or per iteration (the buffers live in [`AssemblyBuffers`]).
+//! (bit for bit), the block buffer is bounded by the batch and not by the problem (it lives in
+//! [`AssemblyBuffers`]), and nothing is allocated per point — per batch only the short lists of
+//! tasks.
 
 use super::locate::Located;
 use crate::formulation::{Inverted, Local, MAX_LOCAL, PointInput, irreducible, mixed};

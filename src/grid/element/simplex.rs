@@ -61,10 +61,7 @@ impl<const D: usize> SimplexGeometry<D> {
 
     #[inline]
     pub fn shape(&self, x: &[f64; D]) -> Shape<D> {
-        let l = self.barycentric(x);
-        let mut xi = [0.0; D];
-        xi.copy_from_slice(&l[1..=D]);
-        self.shape_natural(&xi)
+        self.shape_natural(&self.natural(x))
     }
 
     /// Natural coordinates ξ = (λ₁, …, λ_D) of x.
