@@ -87,23 +87,18 @@ impl Cube {
         None
     }
 
-    /// Shape function values at natural coordinates ξ (the products of [`ReferenceElement::reference`],
-    /// formed in the same order).
+    /// Shape function values at natural coordinates ξ (those of [`ReferenceElement::reference`]).
     #[inline]
     pub fn values<const D: usize>(xi: &[f64; D]) -> [f64; MAX_NODES] {
-        let scale = 0.5f64.powi(D as i32);
         let mut n = [0.0; MAX_NODES];
         for (a, n) in n.iter_mut().enumerate().take(nodes(D)) {
-            let mut v = scale;
-            for k in 0..D {
-                v *= 1.0 + sign(a, k) * xi[k];
-            }
-            *n = v;
+            *n = Self::value(a, xi);
         }
         n
     }
 
-    /// Shape function a at natural coordinates ξ (the product of [`Self::values`], in its order).
+    /// Shape function a at natural coordinates ξ: 2^(−D) Π_k (1 + ξ_a,k ξ_k), the one product
+    /// every other shape-value function of the cube calls (so they agree to the bit).
     #[inline]
     pub fn value<const D: usize>(a: usize, xi: &[f64; D]) -> f64 {
         let mut v = 0.5f64.powi(D as i32);
@@ -154,11 +149,7 @@ impl<const D: usize> ReferenceElement<D> for Cube {
         let mut n = [0.0; MAX_NODES];
         let mut d = [[0.0; D]; MAX_NODES];
         for a in 0..nodes(D) {
-            let mut v = scale;
-            for k in 0..D {
-                v *= 1.0 + sign(a, k) * xi[k];
-            }
-            n[a] = v;
+            n[a] = Self::value(a, xi);
             for j in 0..D {
                 let mut v = scale * sign(a, j);
                 for k in 0..D {

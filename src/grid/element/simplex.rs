@@ -78,12 +78,9 @@ impl<const D: usize> SimplexGeometry<D> {
     #[inline]
     pub fn values(xi: &[f64; D]) -> [f64; MAX_NODES] {
         let mut n = [0.0; MAX_NODES];
-        let mut l0 = 1.0;
-        for k in 0..D {
-            n[k + 1] = xi[k];
-            l0 -= xi[k];
+        for (a, n) in n.iter_mut().enumerate().take(D + 1) {
+            *n = Self::value(a, xi);
         }
-        n[0] = l0;
         n
     }
 
@@ -124,11 +121,6 @@ impl<const D: usize> SimplexGeometry<D> {
         let l = self.barycentric(x);
         l[..=D].iter().all(|&l| l >= -INSIDE_TOL).then(|| std::array::from_fn(|k| l[k + 1]))
     }
-
-    #[inline]
-    pub fn contains(&self, x: &[f64; D]) -> bool {
-        self.barycentric(x)[..=D].iter().all(|&l| l >= -INSIDE_TOL)
-    }
 }
 
 impl<const D: usize> ReferenceElement<D> for Simplex {
@@ -153,7 +145,7 @@ impl<const D: usize> ReferenceElement<D> for Simplex {
 
     fn shape_at(corners: &[[f64; D]], x: &[f64; D]) -> Option<Shape<D>> {
         let g = SimplexGeometry::new(corners);
-        g.contains(x).then(|| g.shape(x))
+        g.natural_inside(x).map(|xi| g.shape_natural(&xi))
     }
 
     /// x = Σ_k λ_k x_k with the rule's barycentric coordinates.
