@@ -114,12 +114,12 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
     p.add_body(&seeds, model.materials[0].density, [0.0; D], 0, 0);
     let mut st = Stepper::new(StepSettings { scheme: TimeScheme::Newmark, linear_solver: solver, ..Default::default() });
     let failed = |e| anyhow::anyhow!("benchmark {n}^{D} {law}, dt = {dt:e} s: {e}");
-    let first = st.step(&model, &mut p, dt).map_err(failed)?;
+    let first = st.step(&model, &mut p, 0.0, dt).map_err(failed)?;
     let (mut its, mut p2g, mut asm, mut sol, mut g2p, mut pps) = (vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut total = vec![];
     let mut unknowns = first.unknowns;
-    for _ in 0..steps {
-        let r = st.step(&model, &mut p, dt).map_err(failed)?;
+    for k in 0..steps {
+        let r = st.step(&model, &mut p, (k + 1) as f64 * dt, dt).map_err(failed)?;
         let passes = (r.newton.iterations + 1) as f64;
         its.push(r.newton.iterations as f64);
         p2g.push(r.times.p2g + r.times.locate);

@@ -73,9 +73,10 @@ enum Command {
         /// The run's output folder.
         dir: PathBuf,
         /// Snapshot times to draw, in T (or seconds when the case has no [scales]); the last
-        /// snapshot is always added.
-        #[arg(long, value_delimiter = ',', default_value = "0,0.2,0.4,0.6,0.8", value_parser = clock, allow_hyphen_values = true)]
-        at: Vec<f64>,
+        /// snapshot is always added [default: T = 0,0.2,0.4,0.6,0.8; without scales 0, ¼, ½, ¾
+        /// of the run's last snapshot time]
+        #[arg(long, value_delimiter = ',', value_parser = clock, allow_hyphen_values = true)]
+        at: Option<Vec<f64>>,
     },
     /// Compare runs: the seed's Fig. 2 layout (rows: runs, columns: times), curves, a table.
     Compare {
@@ -85,9 +86,10 @@ enum Command {
         /// Where the figures and table.md go.
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
-        /// Times of the configuration panels (T, or seconds without [scales]); the last snapshot is always added.
-        #[arg(long, value_delimiter = ',', default_value = "0,0.2,0.4,0.6,0.8", value_parser = clock, allow_hyphen_values = true)]
-        at: Vec<f64>,
+        /// Times of the configuration panels (T, or seconds without [scales]); the last snapshot is
+        /// always added [default: as `talus plot`, from the first run]
+        #[arg(long, value_delimiter = ',', value_parser = clock, allow_hyphen_values = true)]
+        at: Option<Vec<f64>>,
         /// Only curves and the table.
         #[arg(long)]
         table_only: bool,
@@ -315,7 +317,7 @@ fn real_main() -> anyhow::Result<()> {
             }
         }
         Command::Plot { dir, at } => {
-            for f in talus::plot::report::plot_run(&dir, &at).map_err(anyhow::Error::msg)? {
+            for f in talus::plot::report::plot_run(&dir, at.as_deref()).map_err(anyhow::Error::msg)? {
                 println!("wrote {}", f.display());
             }
         }
@@ -363,7 +365,16 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         sides.push(("back", bd.back.unwrap_or_default()));
     }
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", talus::case::spelt(c))).collect::<Vec<_>>().join(", "));
-    println!("  gravity    ({}) m/s²", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
+    let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
+    println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
+    for r in &b.model.rigid {
+        let contact = match r.follows.iter().filter(|&&f| f).count() {
+            n if n == D => "stick".to_string(),
+            _ => format!("slip, normal {}", talus::math::dim::AXES[r.follows.iter().position(|&f| f).unwrap_or(0)]),
+        };
+        let v = r.velocity.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", ");
+        println!("  rigid      {} ({contact}), moving at ({v}) m/s", r.name);
+    }
     let bodies = &case.spec.bodies;
     let per_body: Vec<String> = b
         .body_names

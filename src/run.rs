@@ -98,6 +98,16 @@ pub struct Summary {
     pub mass: f64,
     pub energy: EnergySummary,
     pub column: Option<ColumnSummary>,
+    /// Each rigid body's displacement (m) and the force of the material on it (N, per metre
+    /// in plane strain) at the end of the run.
+    pub rigid_bodies: Vec<RigidSummary>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct RigidSummary {
+    pub name: String,
+    pub displacement: Vec<f64>,
+    pub force: Vec<f64>,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -198,6 +208,22 @@ fn row<const D: usize>(run: &Run<D>, e0: &Energies, since: (u64, u64), wall: f64
             values.push(m.azimuthal_spread.unwrap_or(nan));
         }
     }
+    let forces = sim.stepper.body_forces();
+    for (b, body) in sim.model.rigid.iter().enumerate() {
+        let u = body.displacement(sim.time);
+        for k in 0..D {
+            columns.push(format!("{}_displacement_{}", body.name, crate::math::dim::AXES[k]));
+            values.push(u[k]);
+        }
+        for k in 0..D {
+            columns.push(format!("{}_force_{}", body.name, crate::math::dim::AXES[k]));
+            values.push(forces.get(b).map_or(0.0, |f| f[k]));
+        }
+    }
+    if !sim.model.gravity_factor.is_constant() {
+        columns.push("gravity_factor".into());
+        values.push(sim.model.gravity_factor.at(sim.time));
+    }
     columns.extend(
         [
             "dt",
@@ -268,6 +294,17 @@ fn summary<const D: usize>(
         mass: sim.particles.total_mass(),
         energy: EnergySummary { kinetic: e.kinetic, strain: e.strain, potential: e.gravitational - e0.gravitational },
         column: column_summary(run, rest),
+        rigid_bodies: sim
+            .model
+            .rigid
+            .iter()
+            .enumerate()
+            .map(|(b, body)| RigidSummary {
+                name: body.name.clone(),
+                displacement: body.displacement(sim.time).to_vec(),
+                force: sim.stepper.body_forces().get(b).map_or(vec![0.0; D], |f| f.to_vec()),
+            })
+            .collect(),
     }
 }
 

@@ -117,7 +117,8 @@ impl<const D: usize> Simulation<D> {
         if !(state.dt.is_finite() && state.dt > 0.0 && state.dt <= self.control.dt) {
             return Err(format!("holds the time step {} (the case asks for {})", state.dt, self.control.dt));
         }
-        self.stepper.restore(&self.model, state.stepper)?;
+        // The last step started one step length before the clock.
+        self.stepper.restore(&self.model, state.stepper, state.time - state.stats.last_step)?;
         self.time = state.time;
         self.steps = state.steps;
         self.dt = state.dt;
@@ -143,7 +144,7 @@ impl<const D: usize> Simulation<D> {
         while target - self.time > 1e-9 * self.dt && halt - self.time > 1e-9 * self.dt {
             let remaining = target - self.time;
             let dt = step_size(remaining, self.dt);
-            match self.stepper.step(&self.model, &mut self.particles, dt) {
+            match self.stepper.step(&self.model, &mut self.particles, self.time, dt) {
                 Ok(report) => {
                     self.time = if dt == remaining { target } else { self.time + dt };
                     self.steps += 1;

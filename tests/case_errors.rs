@@ -174,3 +174,37 @@ fn a_hole_outside_its_polygon_names_the_key() {
     let e = Case::from_str(&text, Path::new("case.toml"), &[]).and_then(|c| build::<2>(&c).map(|_| ())).unwrap_err().to_string();
     assert!(e.contains("case.toml") && e.contains("bodies[1].holes") && e.contains("not inside"), "{e}");
 }
+
+#[test]
+fn rigid_bodies_and_load_factors_name_what_is_wrong() {
+    let with = |rigid: &str| {
+        let text = format!("{BASE}\n[[rigid_bodies]]\n{rigid}\n");
+        match Case::from_str(&text, Path::new("case.toml"), &[]).and_then(|c| validate(&c).map(|_| ())) {
+            Ok(()) => panic!("accepted {rigid}"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let cases: &[(&str, &[&str])] = &[
+        ("name = \"\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]", &["rigid_bodies[0].name", "non-empty"]),
+        ("name = \"gate\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]\ncontact = \"slip\"", &["rigid_bodies[0].normal", "needs the axis"]),
+        ("name = \"gate\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]\nnormal = \"x\"", &["rigid_bodies[0].normal", "only a slip contact"]),
+        ("name = \"gate\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]\ncontact = \"slip\"\nnormal = \"z\"", &["normal", "not an axis of a 2D"]),
+        ("name = \"gate\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]\nvelocity = [1.0]", &["rigid_bodies[0].velocity", "2 components"]),
+        ("name = \"gate\"\nmin = [0.0, 0.2]\nmax = [1.0, 0.1]", &["rigid_bodies[0].max", "below min"]),
+        ("name = \"gate\"\nmin = [5.0, 0.0]\nmax = [6.0, 0.1]", &["rigid_bodies[0].min", "outside the grid"]),
+        (
+            "name = \"a\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]\n[[rigid_bodies]]\nname = \"a\"\nmin = [0.0, 0.0]\nmax = [1.0, 0.1]",
+            &["rigid_bodies[1].name", "also the name of rigid_bodies[0]"],
+        ),
+    ];
+    for (rigid, parts) in cases {
+        let e = with(rigid);
+        assert!(e.starts_with("case.toml"), "{e}");
+        for p in *parts {
+            assert!(e.contains(p), "error for {rigid:?} lacks {p:?}: {e}");
+        }
+    }
+    expect(&["loads.gravity_factor={ramp = -1.0}"], &["loads.gravity_factor", "Ramp(-1.0)", "positive"]);
+    expect(&["loads.gravity_factor={table = [[1.0, 0.0], [0.5, 1.0]]}"], &["loads.gravity_factor", "increase"]);
+    expect(&["loads.gravity_factor=\"linear\""], &["loads.gravity_factor", "unknown variant"]);
+}

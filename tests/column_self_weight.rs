@@ -74,8 +74,8 @@ fn settle<const D: usize>(n: usize, kind: ElementKind, ppc: usize, scheme: TimeS
     fill_box(&model, &mut p, [0.0; D], std::array::from_fn(|k| if k == up { H0 } else { W }), h, ppc, [0.0; D]);
     let x0 = p.x.clone();
     let mut stepper = Stepper::new(StepSettings { scheme, rel_tol: 1e-9, max_iterations: 30, ..Default::default() });
-    for _ in 0..steps {
-        stepper.step(&model, &mut p, dt).expect("step");
+    for k in 0..steps {
+        stepper.step(&model, &mut p, k as f64 * dt, dt).expect("step");
     }
     let ytop = x0.iter().map(|x| x[up]).fold(0.0, f64::max);
     let u_exact_top = exact_u(k, g, ytop);

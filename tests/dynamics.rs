@@ -41,7 +41,7 @@ fn translate<const D: usize>(kind: ElementKind, formulation: Formulation) {
     let mut st = Stepper::new(StepSettings { formulation, ..Default::default() });
     let dt = 0.01;
     for _ in 0..30 {
-        st.step(&model, &mut p, dt).unwrap();
+        st.step(&model, &mut p, 0.0, dt).unwrap();
     }
     for i in 0..p.len() {
         for c in 0..D {
@@ -109,7 +109,7 @@ fn vibrate_in<const D: usize>(
     let mut u_prev = 0.0;
     let mut crossings = Vec::new();
     for k in 1..=periods * steps_per_period {
-        st.step(&model, &mut p, dt).unwrap();
+        st.step(&model, &mut p, 0.0, dt).unwrap();
         let u: f64 = tip.iter().map(|&i| p.u[i][0]).sum::<f64>() / tip.len() as f64;
         if k > 1 && u_prev > 0.0 && u <= 0.0 {
             // Downward zero crossing, linearly interpolated.
@@ -197,7 +197,7 @@ fn results_do_not_depend_on_the_thread_count() {
             fill_rectangle(&model, &mut p, [-0.05, 0.0], [0.05, 0.15], h, 6, [0.0, 0.0]);
             let mut st = Stepper::new(StepSettings { formulation: Formulation::Mixed, scheme: TimeScheme::Newmark, ..Default::default() });
             for _ in 0..20 {
-                st.step(&model, &mut p, 2e-3).unwrap();
+                st.step(&model, &mut p, 0.0, 2e-3).unwrap();
             }
             (p.x, p.stress)
         })
@@ -247,7 +247,7 @@ fn spin<const D: usize>(kind: ElementKind, formulation: Formulation, steps: usiz
         StepSettings { formulation, rel_tol: 1e-10, linear_solver: talus::linalg::LinearSolverKind::Direct, ..Default::default() };
     let mut st = Stepper::new(settings);
     for _ in 0..steps {
-        st.step(&model, &mut p, dt).unwrap();
+        st.step(&model, &mut p, 0.0, dt).unwrap();
     }
     let mut err: f64 = 0.0;
     for i in 0..p.len() {

@@ -118,7 +118,7 @@ fn figures_are_fit_for_a_paper() {
     column(&coarse, &["grid.cell_size=0.03", "scales.height=0.08", "bodies.0.max=[0.06, 0.08]"]);
 
     // `talus plot`: configurations and curves, each as PNG and SVG.
-    let written = plot_run(&fine, &[0.0, 0.5]).unwrap();
+    let written = plot_run(&fine, Some(&[0.0, 0.5])).unwrap();
     let svgs: Vec<&PathBuf> = written.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")).collect();
     assert_eq!(svgs.len() * 2, written.len(), "{written:?}");
     assert_eq!(svgs.len(), 6, "{written:?}");
@@ -140,7 +140,7 @@ fn figures_are_fit_for_a_paper() {
 
     // `talus compare` of two runs of one formulation: told apart by their folders' names.
     let out = tmp("compare");
-    let opts = CompareOptions { at: vec![0.0, 0.5], table_only: false, laws: false };
+    let opts = CompareOptions { at: Some(vec![0.0, 0.5]), table_only: false, laws: false };
     for f in compare(&[fine.clone(), coarse.clone()], &out, &opts).unwrap() {
         if f.extension().is_some_and(|e| e == "svg") {
             check_common(&f);
@@ -160,7 +160,7 @@ fn figures_are_fit_for_a_paper() {
 
     // The aspect-ratio study: talus' two computed points marked, the laws piece by piece.
     let laws = tmp("laws");
-    let opts = CompareOptions { at: vec![], table_only: true, laws: true };
+    let opts = CompareOptions { at: Some(vec![]), table_only: true, laws: true };
     compare(&[fine.clone(), coarse.clone()], &laws, &opts).unwrap();
     for name in ["runout_vs_a.svg", "height_vs_a.svg"] {
         let svg = check_common(&laws.join(name));
@@ -198,7 +198,7 @@ fn a_3d_deposit_has_a_top_view_and_a_radial_profile() {
     .collect();
     let case = Case::from_str(&text, Path::new("column_collapse_3d_quick.toml"), &o).unwrap();
     run(&case, &RunOptions { out_dir: dir.clone(), ..Default::default() }, &mut ()).unwrap();
-    let written = plot_run(&dir, &[0.0, 1.0]).unwrap();
+    let written = plot_run(&dir, Some(&[0.0, 1.0])).unwrap();
     for name in ["deposit_top.svg", "radial_profile.svg"] {
         assert!(written.contains(&dir.join(name)), "{name} not written: {written:?}");
         check_common(&dir.join(name));

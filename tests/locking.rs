@@ -59,7 +59,7 @@ fn free_column(n: usize, kind: ElementKind, nu: f64, formulation: Formulation, s
     fill_rectangle(&model, &mut p, [0.0, 0.0], [W, H], h, if kind == ElementKind::Tri3 { 6 } else { 4 }, [0.0, 0.0]);
     let x0 = p.x.clone();
     let mut st = Stepper::new(StepSettings { stabilization, ..settings(formulation) });
-    st.step(&model, &mut p, 1.0).unwrap();
+    st.step(&model, &mut p, 0.0, 1.0).unwrap();
     let ytop = x0.iter().map(|x| x[1]).fold(0.0, f64::max);
     let top: Vec<usize> = (0..p.len()).filter(|&i| (x0[i][1] - ytop).abs() < 1e-9).collect();
     let u: f64 = top.iter().map(|&i| p.u[i][1]).sum::<f64>() / top.len() as f64;
@@ -141,7 +141,7 @@ fn hydrostatic_pressure_error(n: usize, kind: ElementKind, stabilization: f64) -
     let mut p = Particles::default();
     fill_rectangle(&model, &mut p, [0.0, 0.0], [W, H], h, if kind == ElementKind::Tri3 { 6 } else { 4 }, [0.0, 0.0]);
     let mut st = Stepper::new(StepSettings { stabilization, ..settings(Formulation::Mixed) });
-    st.step(&model, &mut p, 1.0).unwrap();
+    st.step(&model, &mut p, 0.0, 1.0).unwrap();
     let pi = st.nodal_pressure();
     let active = &st.nodal().active;
     // L2 error over the nodes inside the column, relative to the base pressure.
@@ -254,7 +254,7 @@ fn cook(n: usize, kind: ElementKind, formulation: Formulation, material: Materia
     let mut p = Particles::default();
     fill_elements(&model, &mut p);
     let mut st = Stepper::new(StepSettings { stabilization, ..settings(formulation) });
-    st.step(&model, &mut p, 1.0).unwrap();
+    st.step(&model, &mut p, 0.0, 1.0).unwrap();
     st.nodal_increment()[*right.last().unwrap() as usize][1]
 }
 
@@ -341,7 +341,7 @@ fn free_block(n: usize, kind: ElementKind, nu: f64, formulation: Formulation) ->
     fill_box(&model, &mut p, [0.0; 3], [0.5 * W, 0.5 * W, H], h, if kind == ElementKind::Hex8 { 8 } else { 4 }, [0.0; 3]);
     let x0 = p.x.clone();
     let mut st = Stepper::new(settings(formulation));
-    st.step(&model, &mut p, 1.0).unwrap();
+    st.step(&model, &mut p, 0.0, 1.0).unwrap();
     let ztop = x0.iter().map(|x| x[2]).fold(0.0, f64::max);
     let top: Vec<usize> = (0..p.len()).filter(|&i| (x0[i][2] - ztop).abs() < 1e-9).collect();
     let u: f64 = top.iter().map(|&i| p.u[i][2]).sum::<f64>() / top.len() as f64;
@@ -442,7 +442,7 @@ fn cook_3d(n: usize, formulation: Formulation, material: Material, load: f64) ->
         }
     }
     let mut st = Stepper::new(settings(formulation));
-    st.step(&model, &mut p, 1.0).unwrap();
+    st.step(&model, &mut p, 0.0, 1.0).unwrap();
     let tip = *right.last().unwrap() as usize;
     // Both layers move alike (plane strain): their mean.
     0.5 * (st.nodal_increment()[tip][1] + st.nodal_increment()[tip + nn as usize][1])

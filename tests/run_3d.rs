@@ -87,7 +87,7 @@ fn a_3d_case_runs_to_paraview_output_on_hexahedra_and_tetrahedra() {
             let snap = talus::output::read::read_snapshot(&dir.join("particles_00000.vtu"), 0.0).unwrap();
             assert!(snap.three_d);
             assert!(snap.x.iter().all(|x| x[0] > 0.1 && x[0] < 0.2 && x[1] > 0.2 && x[1] < 0.3), "not the (x, z) side view");
-            let figures = talus::plot::report::plot_run(&dir, &[0.0, 0.05]).unwrap();
+            let figures = talus::plot::report::plot_run(&dir, Some(&[0.0, 0.05])).unwrap();
             assert!(!figures.is_empty() && figures.iter().all(|f| f.exists()), "{figures:?}");
             std::fs::remove_dir_all(&dir).ok();
         }

@@ -60,7 +60,9 @@ fn tangent_error<const D: usize>(kind: ElementKind, material: Material, mixed: b
     let mut loc = Located::default();
     locate(mesh, &p.x, &mut loc).unwrap();
     let mut nodal = NodalFields::default();
-    p2g(mesh, &p, &loc, model.gravity, &model.fixed, &model.nodal_forces, &mut nodal);
+    let mut constraints = talus::model::Constraints::default();
+    model.constraints_at(0.0, &mut constraints);
+    p2g(mesh, &p, &loc, model.gravity, &constraints, &model.nodal_forces, &mut nodal);
     let ndn = if mixed { D + 1 } else { D };
     let dofs = DofMap::new(ndn, &nodal.active, &model.fixed);
     let (pattern, scatter) = Pattern::build(loc.active.iter().map(|&e| mesh.element(e as usize)), mesh.kind.nodes(), &dofs);
@@ -203,7 +205,7 @@ fn newton_converges_quadratically_on_a_nonlinear_elastic_step() {
             linear_solver: LinearSolverKind::Direct,
             ..Default::default()
         });
-        let r = st.step(&model, &mut p, 1.0).unwrap();
+        let r = st.step(&model, &mut p, 0.0, 1.0).unwrap();
         let res = &r.newton.residuals;
         let orders = newton_orders(res);
         eprintln!("mixed = {mixed}: residuals {res:?}\n  orders {orders:.2?}");
@@ -228,8 +230,8 @@ fn plastic_steps_converge_quadratically<const D: usize>(model: &Model<D>, p: &mu
         ..Default::default()
     });
     let mut last = None;
-    for _ in 0..6 {
-        last = Some(st.step(model, p, dt).unwrap());
+    for k in 0..6 {
+        last = Some(st.step(model, p, k as f64 * dt, dt).unwrap());
     }
     let r = last.unwrap();
     let plastic = p.regime.iter().filter(|&&g| g == 1).count();

@@ -266,6 +266,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Model and boundary conditions.
     let gravity: [f64; D] = c.vector("loads.gravity", s.loads.gravity.as_deref().unwrap_or(&default_gravity(D)))?;
     let mut model = Model::new(mesh, materials, gravity);
+    s.loads.gravity_factor.check().map_err(|m| c.err("loads.gravity_factor", &s.loads.gravity_factor, m))?;
+    model.gravity_factor = s.loads.gravity_factor.clone();
     let b = &s.boundary;
     if D == 2 {
         for (name, v) in [("front", b.front), ("back", b.back)] {
@@ -285,6 +287,36 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let cond = condition(side);
             model.constrain(side, cond).map_err(|m| c.err(format!("boundary.{side}"), cond, m))?;
         }
+    }
+
+    // Rigid bodies.
+    for (i, r) in s.rigid_bodies.iter().enumerate() {
+        let key = |k: &str| format!("rigid_bodies[{i}].{k}");
+        let ok = !r.name.is_empty() && r.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+        c.require(ok, &key("name"), &r.name, "must be a non-empty name of letters, digits, _ and - (it names time-series columns)")?;
+        if let Some(j) = s.rigid_bodies[..i].iter().position(|o| o.name == r.name) {
+            return Err(c.err(key("name"), &r.name, format!("is also the name of rigid_bodies[{j}]")));
+        }
+        let lo: [f64; D] = c.vector(&key("min"), &r.min)?;
+        let hi: [f64; D] = c.vector(&key("max"), &r.max)?;
+        c.require((0..D).all(|k| hi[k] >= lo[k]), &key("max"), &r.max, "must not be below min along any axis")?;
+        let meets = (0..D).all(|k| hi[k] >= gmin[k] && lo[k] <= gmax[k]);
+        c.require(meets, &key("min"), &r.min, &format!("the box lies outside the grid [{:?}, {:?}]", g.min, g.max))?;
+        let velocity: [f64; D] = c.velocity(&key("velocity"), &r.velocity)?;
+        let follows: [bool; D] = match (r.contact, r.normal) {
+            (ContactName::Stick, None) => [true; D],
+            (ContactName::Stick, Some(n)) => {
+                return Err(c.err(key("normal"), n, "only a slip contact has a normal (a stick contact prescribes every component)"));
+            }
+            (ContactName::Slip, None) => {
+                return Err(c.err(key("normal"), "missing", "a slip contact needs the axis of its normal (\"x\", \"y\" or \"z\")"));
+            }
+            (ContactName::Slip, Some(n)) => {
+                c.require(n.index() < D, &key("normal"), n, &format!("is not an axis of a {D}D grid"))?;
+                std::array::from_fn(|k| k == n.index())
+            }
+        };
+        model.rigid.push(crate::model::RigidBody { name: r.name.clone(), min: lo, max: hi, velocity, follows });
     }
 
     // Bodies.

@@ -4,7 +4,7 @@
 
 use crate::grid::Diagonal;
 use crate::linalg::LinearSolverKind;
-use crate::model::SideCondition;
+use crate::model::{SideCondition, TimeFunction};
 use crate::output::vtk_encoding::Compression;
 use crate::output::vtu::{GridField, ParticleField, Precision};
 use crate::step::{Formulation, PppIntegration, StepSettings};
@@ -24,6 +24,9 @@ pub struct CaseFile {
     pub loads: LoadsSpec,
     pub materials: BTreeMap<String, MaterialSpec>,
     pub bodies: Vec<BodySpec>,
+    /// Boxes moving at a prescribed velocity, taking the grid nodes they cover with them.
+    #[serde(default)]
+    pub rigid_bodies: Vec<RigidBodySpec>,
     pub solver: SolverSpec,
     #[serde(default)]
     pub output: OutputSpec,
@@ -92,6 +95,39 @@ pub struct LoadsSpec {
     /// last axis.
     #[serde(default)]
     pub gravity: Option<Vec<f64>>,
+    /// λ(t) scaling gravity: "constant" (default), { ramp = T } or { table = [[t, λ], ...] }.
+    #[serde(default)]
+    pub gravity_factor: TimeFunction,
+}
+
+/// How the material touching a rigid body moves with it.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactName {
+    /// Every component (a rough body).
+    #[default]
+    Stick,
+    /// The component along `normal` only (a smooth body).
+    Slip,
+}
+
+/// A rigid box with prescribed motion.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodySpec {
+    /// Names its columns in the time series.
+    pub name: String,
+    /// Corners at t = 0 (m).
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+    /// Constant velocity (m/s); default at rest.
+    #[serde(default)]
+    pub velocity: Vec<f64>,
+    #[serde(default)]
+    pub contact: ContactName,
+    /// `slip` only: the axis of the body's face normal, the one component it prescribes.
+    #[serde(default)]
+    pub normal: Option<AxisName>,
 }
 
 /// Standard gravity down the last axis.

@@ -103,6 +103,17 @@ impl RunOutput {
         self.snapshot_clock().1
     }
 
+    /// Clocks to draw when none are asked for: T = 0, 0.2, … 0.8 for a run with scales (the
+    /// seed's Fig. 2), else 0, ¼, ½ and ¾ of its last snapshot time.
+    pub fn default_clocks(&self) -> Vec<f64> {
+        if self.series.column("T").is_some() {
+            vec![0.0, 0.2, 0.4, 0.6, 0.8]
+        } else {
+            let last = self.snapshots.last().map_or(0.0, |s| s.0);
+            (0..4).map(|k| last * k as f64 / 4.0).collect()
+        }
+    }
+
     /// The time axis' label, with its unit.
     fn clock_axis(&self) -> &'static str {
         if self.series.column("T").is_some() { "T = t / √(h₀/g) (–)" } else { "t (s)" }
@@ -164,8 +175,9 @@ const FIELDS: [(&str, &str, f64); 2] = [("plastic_strain", "plastic strain εₚ
 
 /// Figures of one run: configurations at the given clock values (and the last), coloured by
 /// plastic strain and by pressure, and its curves; each as PNG and SVG.
-pub fn plot_run(dir: &Path, clocks: &[f64]) -> Result<Vec<PathBuf>, String> {
+pub fn plot_run(dir: &Path, clocks: Option<&[f64]>) -> Result<Vec<PathBuf>, String> {
     let run = RunOutput::open(dir)?;
+    let clocks = clocks.map_or_else(|| run.default_clocks(), |c| c.to_vec());
     let mut want: Vec<Option<f64>> = clocks.iter().map(|&c| Some(c)).collect();
     want.push(None);
     let snaps = run.pick(&want)?;
@@ -280,13 +292,71 @@ pub fn plot_curves(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, Stri
         };
         written.extend(save(&fig, &out.join(name))?);
     }
+    written.extend(plot_rigid_bodies(runs, out)?);
+    Ok(written)
+}
+
+/// The rigid bodies of a time series: the names before `_displacement_x`.
+fn rigid_bodies(series: &Series) -> Vec<String> {
+    series.columns.iter().filter_map(|c| c.strip_suffix("_displacement_x")).map(String::from).collect()
+}
+
+/// For each rigid body (of any run), the force of the material on it, each component, against
+/// the distance it has moved: a footing's load–settlement curve (`rigid_NAME`).
+fn plot_rigid_bodies(runs: &[&RunOutput], out: &Path) -> Result<Vec<PathBuf>, String> {
+    let mut written = Vec::new();
+    let Some(first) = runs.first() else { return Ok(written) };
+    let labels = run_labels(runs);
+    let mut bodies: Vec<String> = Vec::new();
+    for run in runs {
+        for b in rigid_bodies(&run.series) {
+            if !bodies.contains(&b) {
+                bodies.push(b);
+            }
+        }
+    }
+    for body in bodies {
+        let mut cs = Vec::new();
+        for (ri, run) in runs.iter().enumerate() {
+            let axes: Vec<&str> =
+                ["x", "y", "z"].into_iter().filter(|a| run.series.column(&format!("{body}_force_{a}")).is_some()).collect();
+            let disp: Vec<Vec<f64>> = axes.iter().filter_map(|a| run.series.column(&format!("{body}_displacement_{a}"))).collect();
+            if disp.len() != axes.len() || disp.is_empty() {
+                continue;
+            }
+            let moved: Vec<f64> = (0..disp[0].len()).map(|k| disp.iter().map(|d| d[k] * d[k]).sum::<f64>().sqrt()).collect();
+            for (ci, a) in axes.iter().enumerate() {
+                let f = run.series.column(&format!("{body}_force_{a}")).unwrap_or_default();
+                // Leave out components that stay zero (those the body does not prescribe).
+                if f.iter().all(|v| v.abs() < 1e-12) {
+                    continue;
+                }
+                let name = if runs.len() == 1 { format!("force {a}") } else { format!("{}: force {a}", labels[ri]) };
+                let (colour, dashed) = if runs.len() == 1 { (ci, false) } else { (ri, ci > 0) };
+                let kn: Vec<(f64, f64)> = moved.iter().cloned().zip(f.iter().map(|v| v / 1e3)).collect();
+                cs.push(Curve::line(name, kn, colour, dashed));
+            }
+        }
+        if cs.is_empty() {
+            continue;
+        }
+        let unit = if first.energy_unit() == "J/m" { "kN/m" } else { "kN" };
+        let fig = Curves {
+            title: format!("Force of the material on {body} against its displacement"),
+            xlabel: "displacement (m)".into(),
+            ylabel: format!("force ({unit})"),
+            curves: cs,
+        };
+        written.extend(save(&fig, &out.join(format!("rigid_{body}")))?);
+    }
     Ok(written)
 }
 
 /// What `talus compare` draws and tabulates.
 pub struct CompareOptions {
-    /// Snapshot clocks (T, or seconds without scales) for the configuration panels.
-    pub at: Vec<f64>,
+    /// Snapshot clocks (T, or seconds without scales) for the configuration panels; default
+    /// [`RunOutput::default_clocks`] of the first run.
+    pub at: Option<Vec<f64>>,
     /// Only the table (and curves), no configuration panels.
     pub table_only: bool,
     /// Add the experimental runout and height laws (aspect-ratio study).
@@ -459,7 +529,8 @@ pub fn compare(dirs: &[PathBuf], out: &Path, opts: &CompareOptions) -> Result<Ve
 
     if !opts.table_only {
         // The asked clocks and the last snapshot (the deposit), as `talus plot` draws.
-        let want: Vec<Option<f64>> = opts.at.iter().map(|&c| Some(c)).chain([None]).collect();
+        let at = opts.at.clone().unwrap_or_else(|| runs[0].default_clocks());
+        let want: Vec<Option<f64>> = at.iter().map(|&c| Some(c)).chain([None]).collect();
         let snaps: Vec<Vec<(f64, Snapshot)>> = runs.iter().map(|r| r.pick(&want)).collect::<Result<_, _>>()?;
         let all: Vec<&Snapshot> = snaps.iter().flatten().map(|s| &s.1).collect();
         let (xr, yr) = frame(&all);

@@ -11,7 +11,7 @@
 //! tasks.
 
 use super::locate::Located;
-use crate::formulation::{Inverted, Local, MAX_LOCAL, PointInput, irreducible, mixed};
+use crate::formulation::{Local, MAX_LOCAL, PointInput, irreducible, mixed};
 use crate::grid::element::{Cube, Family, Simplex};
 use crate::grid::{MAX_NODES, Mesh, ReferenceElement};
 use crate::linalg::{NONE, Pattern, Scatter};
@@ -41,6 +41,13 @@ pub struct AssemblyInput<'a, const D: usize> {
     pub ppp: PppIntegration,
 }
 
+/// The first point (in assembly order) whose element the increments invert.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InvertedAt {
+    pub det: f64,
+    pub particle: usize,
+}
+
 /// Reused storage: the element blocks of one batch.
 #[derive(Default)]
 pub struct AssemblyBuffers {
@@ -58,7 +65,7 @@ pub fn assemble<const D: usize>(
     buf: &mut AssemblyBuffers,
     r: &mut [f64],
     values: &mut [f64],
-) -> Result<(), Inverted> {
+) -> Result<(), InvertedAt> {
     let ne = inp.located.active.len();
     let nd = inp.scatter.ndof_e;
     let batch = ne.min(BATCH);
@@ -90,7 +97,7 @@ pub fn assemble<const D: usize>(
             tasks.push((e0, e1, r_c, k_c));
             e0 = e1;
         }
-        let results: Vec<Result<(), Inverted>> = tasks
+        let results: Vec<Result<(), InvertedAt>> = tasks
             .into_par_iter()
             .map(|(e0, e1, r_c, k_c)| {
                 for (j, ei) in (e0..e1).enumerate() {
@@ -115,6 +122,42 @@ pub fn assemble<const D: usize>(
         b0 = b1;
     }
     Ok(())
+}
+
+/// The internal forces f_int of every component of the nodes marked in `wanted` (all mesh
+/// nodes; the others are left 0) at `du`, `pi`: the residual before the Dirichlet conditions
+/// remove equations. Only the elements with a wanted node are evaluated, in parallel; their
+/// blocks are added in element order, so the sums do not depend on the thread count.
+pub fn nodal_internal_forces<const D: usize>(
+    inp: &AssemblyInput<'_, D>,
+    du: &[[f64; D]],
+    pi: &[f64],
+    wanted: &[bool],
+    out: &mut Vec<[f64; D]>,
+) {
+    out.clear();
+    out.resize(wanted.len(), [0.0; D]);
+    let (nd, ndn) = (inp.scatter.ndof_e, inp.scatter.ndn);
+    let elements: Vec<usize> = (0..inp.located.active.len())
+        .filter(|&ei| inp.mesh.element(inp.located.active[ei] as usize).iter().any(|&n| wanted[n as usize]))
+        .collect();
+    let blocks: Vec<Vec<f64>> = elements
+        .par_iter()
+        .map(|&ei| {
+            let mut r = vec![0.0; nd];
+            let local = Local { ndof: nd, r: &mut r, k: &mut [] };
+            // The converged iterate was assembled from these numbers: it does not invert.
+            element(inp, ei, du, pi, false, local).expect("a converged iterate does not invert an element");
+            r
+        })
+        .collect();
+    for (&ei, r) in elements.iter().zip(&blocks) {
+        for (a, &n) in inp.mesh.element(inp.located.active[ei] as usize).iter().enumerate() {
+            for c in 0..D {
+                out[n as usize][c] += r[a * ndn + c];
+            }
+        }
+    }
 }
 
 /// Add the blocks of elements `range` (`local_r`, `local_k` from its first element) into `r`
@@ -193,7 +236,7 @@ fn element<const D: usize>(
     pi: &[f64],
     tangent: bool,
     mut local: Local<'_>,
-) -> Result<(), Inverted> {
+) -> Result<(), InvertedAt> {
     let loc = inp.located;
     let e = loc.active[ei] as usize;
     let nodes = inp.mesh.element(e);
@@ -219,11 +262,9 @@ fn element<const D: usize>(
             volume0: ps.volume0[p],
             law: &inp.materials[ps.material[p] as usize].law,
         };
-        if inp.mixed {
-            mixed::add_point(&input, tangent, &mut local)?;
-        } else {
-            irreducible::add_point(&input, tangent, &mut local)?;
-        }
+        let added =
+            if inp.mixed { mixed::add_point(&input, tangent, &mut local) } else { irreducible::add_point(&input, tangent, &mut local) };
+        added.map_err(|e| InvertedAt { det: e.det, particle: p })?;
     }
     if inp.mixed {
         let proj = pts.iter().map(|&p| {

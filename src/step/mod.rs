@@ -23,7 +23,7 @@ pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme};
 
 use crate::linalg::{DofMap, LinearSolver, Pattern, Scatter, make_solver};
 use crate::material::ConstitutiveLaw;
-use crate::model::Model;
+use crate::model::{Constraints, Model};
 use crate::particles::Particles;
 use assemble::{AssemblyBuffers, AssemblyInput};
 use locate::Located;
@@ -42,8 +42,8 @@ pub enum StepError {
     NotConverged { iterations: usize, residual: f64 },
     #[error("Newton diverged at iteration {iteration} (|r| = {residual:.3e})")]
     Diverged { iteration: usize, residual: f64 },
-    #[error("an element inverted at Newton iteration {iteration} (det f = {det:.3e})")]
-    Inverted { iteration: usize, det: f64 },
+    #[error("an element inverted at Newton iteration {iteration} (det f = {det:.3e} at material point {particle}, {})", point(x, *dim))]
+    Inverted { iteration: usize, det: f64, particle: usize, x: [f64; 3], dim: usize },
     #[error("linear solve failed at Newton iteration {iteration}: {message}")]
     Linear { iteration: usize, message: String },
 }
@@ -99,6 +99,10 @@ pub struct StepReport {
     pub times: PhaseTimes,
 }
 
+/// The force the material exerts on each rigid body at the end of the last step (N, per metre
+/// in plane strain; see [`crate::model::rigid`]).
+pub type BodyForces<const D: usize> = Vec<[f64; D]>;
+
 /// The equation system of a set of active elements, kept while that set is unchanged.
 struct System {
     active: Vec<u32>,
@@ -142,6 +146,34 @@ pub struct StepperState {
     pub solver: crate::linalg::SolverState,
 }
 
+/// The force of the material on each rigid body (see [`crate::model::rigid`]): minus the
+/// residual of the components it prescribes, at the converged increments.
+fn body_forces<const D: usize>(
+    asm: &AssemblyInput<'_, D>,
+    model: &Model<D>,
+    cons: &Constraints<D>,
+    nodal: &NodalFields<D>,
+    du: &[[f64; D]],
+    pi: &[f64],
+    f_int: &mut Vec<[f64; D]>,
+) -> BodyForces<D> {
+    let wanted: Vec<bool> = cons.body.iter().map(|&b| b != crate::linalg::NONE).collect();
+    assemble::nodal_internal_forces(asm, du, pi, &wanted, f_int);
+    let mut forces = vec![[0.0; D]; model.rigid.len()];
+    for (i, &b) in cons.body.iter().enumerate() {
+        if b == crate::linalg::NONE {
+            continue;
+        }
+        for c in 0..D {
+            if model.rigid[b as usize].follows[c] {
+                // Nodes that follow the body do not accelerate: no inertia term.
+                forces[b as usize][c] -= f_int[i][c] - nodal.f_ext[i][c];
+            }
+        }
+    }
+    forces
+}
+
 /// Advances particles in time; holds every buffer that lives from step to step.
 pub struct Stepper<const D: usize> {
     pub settings: StepSettings,
@@ -159,6 +191,11 @@ pub struct Stepper<const D: usize> {
     pi_active: Vec<bool>,
     /// ‖f_int‖ of the last converged step (the force scale of the next one).
     previous_internal: f64,
+    /// Dirichlet conditions of the current step.
+    constraints: Constraints<D>,
+    /// Force of the material on each rigid body after the last step.
+    body_forces: BodyForces<D>,
+    nodal_internal: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -177,6 +214,9 @@ impl<const D: usize> Stepper<D> {
             v_new: Vec::new(),
             pi_active: Vec::new(),
             previous_internal: 0.0,
+            constraints: Constraints::default(),
+            body_forces: Vec::new(),
+            nodal_internal: Vec::new(),
         }
     }
 
@@ -193,9 +233,9 @@ impl<const D: usize> Stepper<D> {
     }
 
     /// Continue from `state` (written by [`Stepper::state`] for this model). The last equation
-    /// system is rebuilt from its elements and the last step's active nodes, as the step itself
-    /// built it.
-    pub fn restore(&mut self, model: &Model<D>, state: StepperState) -> Result<(), String> {
+    /// system is rebuilt from its elements, the last step's active nodes and the constraints of
+    /// that step, which started at `last_start`, as the step itself built it.
+    pub fn restore(&mut self, model: &Model<D>, state: StepperState, last_start: f64) -> Result<(), String> {
         let nn = model.mesh.n_nodes();
         let ne = model.mesh.n_elements();
         for (what, len) in [("pressures", state.pressure.len()), ("active nodes", state.active_nodes.len())] {
@@ -212,7 +252,8 @@ impl<const D: usize> Stepper<D> {
         self.system = None;
         if !state.system_elements.is_empty() && self.pi_active.len() == nn {
             let ndn = if self.settings.formulation == Formulation::Mixed { D + 1 } else { D };
-            let dofs = DofMap::new(ndn, &self.pi_active, &model.fixed);
+            model.constraints_at(last_start, &mut self.constraints);
+            let dofs = DofMap::new(ndn, &self.pi_active, &self.constraints.fixed);
             let system = System::new(&model.mesh, state.system_elements, dofs);
             self.solver.restore(state.solver, system.pattern.generation);
             self.system = Some(system);
@@ -236,38 +277,48 @@ impl<const D: usize> Stepper<D> {
         self.nodal.mass.iter().zip(&self.v_new).map(|(m, v)| 0.5 * m * crate::math::dim::dot(v, v)).sum()
     }
 
+    /// Force of the material on each rigid body of the model at the end of the last step (empty
+    /// before the first).
+    pub fn body_forces(&self) -> &[[f64; D]] {
+        &self.body_forces
+    }
+
     /// Nodal pressure (Kirchhoff mean stress) of the last converged step.
     pub fn nodal_pressure(&self) -> &[f64] {
         &self.pi
     }
 
-    /// Advance by dt. On error the particles are unchanged.
-    pub fn step(&mut self, model: &Model<D>, particles: &mut Particles<D>, dt: f64) -> Result<StepReport, StepError> {
+    /// Advance from time t by dt. On error the particles are unchanged.
+    pub fn step(&mut self, model: &Model<D>, particles: &mut Particles<D>, t: f64, dt: f64) -> Result<StepReport, StepError> {
         let mesh = &model.mesh;
         let mixed = self.settings.formulation == Formulation::Mixed;
         let mut times = PhaseTimes::default();
 
-        let t = Instant::now();
+        let clock = Instant::now();
         locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| StepError::OutsideGrid {
             particle: o.particle,
             x: o.x,
             dim: D,
         })?;
-        times.locate = t.elapsed().as_secs_f64();
+        times.locate = clock.elapsed().as_secs_f64();
 
-        let t = Instant::now();
-        p2g::p2g(mesh, particles, &self.located, model.gravity, &model.fixed, &model.nodal_forces, &mut self.nodal);
-        times.p2g = t.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        model.constraints_at(t, &mut self.constraints);
+        let cons = &self.constraints;
+        // Loads are those of the end of the step.
+        let gravity = model.gravity_at(t + dt);
+        p2g::p2g(mesh, particles, &self.located, gravity, cons, &model.nodal_forces, &mut self.nodal);
+        times.p2g = clock.elapsed().as_secs_f64();
 
-        let t = Instant::now();
+        let clock = Instant::now();
         let ndn = if mixed { D + 1 } else { D };
-        let dofs = DofMap::new(ndn, &self.nodal.active, &model.fixed);
+        let dofs = DofMap::new(ndn, &self.nodal.active, &cons.fixed);
         let reuse = self.system.as_ref().is_some_and(|s| s.active == self.located.active && s.dofs == dofs);
         if !reuse {
             self.system = Some(System::new(mesh, self.located.active.clone(), dofs));
         }
         let system = self.system.as_ref().unwrap();
-        times.equations = t.elapsed().as_secs_f64();
+        times.equations = clock.elapsed().as_secs_f64();
 
         let integ = Integrator::new(self.settings.scheme, dt);
         let nn = mesh.n_nodes();
@@ -277,6 +328,16 @@ impl<const D: usize> Stepper<D> {
             let (node, c) = (node as usize, c as usize);
             if c < D {
                 self.du[node][c] = integ.predictor(self.nodal.v[node][c], self.nodal.a[node][c]);
+            }
+        }
+        if !model.rigid.is_empty() {
+            // Prescribed motion (the grid's sides prescribe none).
+            for i in 0..nn {
+                for c in 0..D {
+                    if cons.fixed[i][c] {
+                        self.du[i][c] = cons.velocity[i][c] * dt;
+                    }
+                }
             }
         }
         // Mixed: start the nodal pressures from the last step's solution where the node was
@@ -313,6 +374,7 @@ impl<const D: usize> Stepper<D> {
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
             previous_internal: self.previous_internal,
+            potential: !mixed,
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {
@@ -328,7 +390,20 @@ impl<const D: usize> Stepper<D> {
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;
 
-        let t = Instant::now();
+        if !model.rigid.is_empty() {
+            self.body_forces = body_forces(&input.asm, model, cons, &self.nodal, &self.du, &self.pi, &mut self.nodal_internal);
+            // A body driven into the material loads it through its prescribed nodes alone: the
+            // free equations' internal forces then balance to ~0 and would be no force scale
+            // for the next step. The forces on the body's nodes count as well.
+            let prescribed: f64 = (0..nn)
+                .filter(|&i| cons.body[i] != crate::linalg::NONE)
+                .flat_map(|i| (0..D).filter(move |&c| cons.fixed[i][c]).map(move |c| (i, c)))
+                .map(|(i, c)| self.nodal_internal[i][c].powi(2))
+                .sum();
+            self.previous_internal = self.previous_internal.hypot(prescribed.sqrt());
+        }
+
+        let clock = Instant::now();
         self.a_new.clear();
         self.a_new.resize(nn, [0.0; D]);
         self.v_new.clear();
@@ -339,6 +414,16 @@ impl<const D: usize> Stepper<D> {
                 let (v, a) = (self.nodal.v[node][c], self.nodal.a[node][c]);
                 self.a_new[node][c] = integ.acceleration(self.du[node][c], v, a);
                 self.v_new[node][c] = integ.velocity(v, a, self.a_new[node][c]);
+            }
+        }
+        if !model.rigid.is_empty() {
+            // Nodes moving with a rigid body: its velocity, no acceleration.
+            for i in 0..nn {
+                for c in 0..D {
+                    if cons.fixed[i][c] {
+                        self.v_new[i][c] = cons.velocity[i][c];
+                    }
+                }
             }
         }
         g2p::g2p(
@@ -352,7 +437,7 @@ impl<const D: usize> Stepper<D> {
             self.settings.pic_fraction,
             &integ,
         );
-        times.g2p = t.elapsed().as_secs_f64();
+        times.g2p = clock.elapsed().as_secs_f64();
 
         Ok(StepReport {
             dt,

@@ -23,7 +23,16 @@
 //! Line search: a Newton step that does not lower the residual norm (a Drucker-Prager point
 //! switching regime, say) is halved, up to [`MAX_BACKTRACKS`] times, before it is accepted. This
 //! breaks the cycles that iterates otherwise fall into around the kinks of the plastic
-//! response, at the cost of one residual evaluation per halving.
+//! response, at the cost of one residual evaluation per halving. The residual norm is a poor
+//! judge where the stiffnesses differ widely: in a slender body a bending step leaves a large
+//! residual in the stiff axial direction that the next iteration removes at once (a quasi-static
+//! cantilever: |r| 3.6 → 85 → 3e-3 → 7e-10), and halving such steps took 29 iterations instead
+//! of 9. So in the irreducible formulation, whose equations are the stationarity of the step's
+//! potential Π (r = ∂Π/∂Δu), a step is also accepted when it is a good step along its own
+//! direction: |δ·r(x + αδ)| ≤ [`ENERGY_RATIO`] |δ·r(x)| (the slope of Π along δ has fallen,
+//! the usual energy criterion of FE line searches). The mixed formulation's equations are a
+//! saddle point, where δ·r is no such slope: measured, the criterion there raised the step cuts
+//! of the seed wall case from 1 to 61 at Δt = 1e-3 s, so it keeps the residual test alone.
 
 use super::StepError;
 use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
@@ -40,6 +49,10 @@ pub const REUSE_RATIO: f64 = 0.05;
 /// Halvings of a Newton step that raised the residual.
 pub const MAX_BACKTRACKS: usize = 4;
 
+/// A step is also accepted when it cuts the potential's slope along it, |δ·r(x + δ)|, to this
+/// share of |δ·r(x)| (irreducible formulation only).
+pub const ENERGY_RATIO: f64 = 0.5;
+
 /// Free equation → (node, component); component D is the pressure.
 pub type Equation = (u32, u8);
 
@@ -55,6 +68,9 @@ pub struct NewtonInput<'a, const D: usize> {
     pub pressure_scale: f64,
     /// ‖f_int‖ of the last converged step (0 at the start).
     pub previous_internal: f64,
+    /// The equations are the stationarity of a potential (irreducible formulation): the line
+    /// search may accept a step by the potential's slope.
+    pub potential: bool,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -105,14 +121,36 @@ pub fn solve<const D: usize>(
     let mut scale = 0.0f64;
     let mut reuse = s.reuse_tangent;
     let mut prev = f64::INFINITY;
+    let mut slope0 = 0.0f64;
     let mut it = 0;
     let mut tangent = true;
     let mut applied = 1.0;
     let mut backtracks = 0;
     loop {
         let t0 = Instant::now();
-        assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values)
-            .map_err(|e| StepError::Inverted { iteration: it, det: e.det })?;
+        if let Err(e) = assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values) {
+            if it > 0 && backtracks < MAX_BACKTRACKS {
+                // The correction inverted an element: halve it, as a step that raised the
+                // residual is halved.
+                let next = 0.5 * applied;
+                if s.verbose {
+                    eprintln!("    newton {it:2}: the step inverts an element at point {}: step × {next}", e.particle);
+                }
+                shift(inp.eq, &work.delta, next - applied, du, pi);
+                applied = next;
+                backtracks += 1;
+                rep.backtracks += 1;
+                continue;
+            }
+            let x = inp.asm.particles.x[e.particle];
+            return Err(StepError::Inverted {
+                iteration: it,
+                det: e.det,
+                particle: e.particle,
+                x: std::array::from_fn(|k| if k < D { x[k] } else { 0.0 }),
+                dim: D,
+            });
+        }
         let (mut fi, mut fe, mut fm, mut res) = (0.0, 0.0, 0.0, 0.0);
         let mut fan = 0.0;
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
@@ -148,17 +186,16 @@ pub fn solve<const D: usize>(
         }
         let _ = fm;
         let converged = res <= (s.rel_tol * scale).max(s.abs_tol);
-        if it > 0 && !converged && !(res < prev) && backtracks < MAX_BACKTRACKS {
+        // Directional derivative of the step's potential along the correction, s(α) = δ·r(α).
+        let slope: f64 = work.delta.iter().zip(&work.r).map(|(d, r)| d * r).sum();
+        let energy_ok = inp.potential && slope.is_finite() && slope.abs() <= ENERGY_RATIO * slope0.abs();
+        if it > 0 && !converged && !(res < prev) && !energy_ok && backtracks < MAX_BACKTRACKS {
             // The full step raised the residual (or produced NaN): halve it and look again.
             let next = 0.5 * applied;
-            for (g, &(node, c)) in inp.eq.iter().enumerate() {
-                let d = (next - applied) * work.delta[g];
-                if (c as usize) < D {
-                    du[node as usize][c as usize] += d;
-                } else {
-                    pi[node as usize] += d;
-                }
+            if s.verbose {
+                eprintln!("    newton {it:2}: |r| = {res:.4e} above {prev:.4e}: step × {next}");
             }
+            shift(inp.eq, &work.delta, next - applied, du, pi);
             applied = next;
             backtracks += 1;
             rep.backtracks += 1;
@@ -200,6 +237,7 @@ pub fn solve<const D: usize>(
         let stats =
             solver.solve(&a, &work.rhs, &mut work.delta).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
         rep.linear_iterations += stats.iterations;
+        slope0 = work.delta.iter().zip(&work.r).map(|(d, r)| d * r).sum();
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             if (c as usize) < D {
                 du[node as usize][c as usize] += work.delta[g];
@@ -212,4 +250,16 @@ pub fn solve<const D: usize>(
         tangent = !reuse;
     }
     Err(StepError::NotConverged { iterations: s.max_iterations, residual: *rep.residuals.last().unwrap_or(&f64::NAN) })
+}
+
+/// Move the unknowns by `by` × the correction `delta`.
+fn shift<const D: usize>(eq: &[Equation], delta: &[f64], by: f64, du: &mut [[f64; D]], pi: &mut [f64]) {
+    for (g, &(node, c)) in eq.iter().enumerate() {
+        let d = by * delta[g];
+        if (c as usize) < D {
+            du[node as usize][c as usize] += d;
+        } else {
+            pi[node as usize] += d;
+        }
+    }
 }

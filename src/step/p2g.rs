@@ -6,7 +6,8 @@
 //!   f_ext,I = Σ_p N_I m_p g + (prescribed nodal loads),   π_I = Σ_p N_I m_p π_p / m_I
 //! ```
 //!
-//! Fixed components get zero velocity and acceleration. A node is active when it belongs to an
+//! Prescribed components get their prescribed velocity (zero on the grid's sides, the body's
+//! on the nodes of a rigid body) and zero acceleration. A node is active when it belongs to an
 //! element holding points and carries more than a round-off share of mass; only active nodes have
 //! unknowns.
 //!
@@ -17,6 +18,7 @@
 
 use super::locate::Located;
 use crate::grid::Mesh;
+use crate::model::Constraints;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
@@ -45,7 +47,7 @@ pub fn p2g<const D: usize>(
     particles: &Particles<D>,
     located: &Located<D>,
     gravity: [f64; D],
-    fixed: &[[bool; D]],
+    constraints: &Constraints<D>,
     nodal_forces: &[[f64; D]],
     out: &mut NodalFields<D>,
 ) {
@@ -116,8 +118,8 @@ pub fn p2g<const D: usize>(
             for c in 0..D {
                 out.v[i][c] *= inv;
                 out.a[i][c] *= inv;
-                if fixed[i][c] {
-                    out.v[i][c] = 0.0;
+                if constraints.fixed[i][c] {
+                    out.v[i][c] = constraints.velocity[i][c];
                     out.a[i][c] = 0.0;
                 }
             }

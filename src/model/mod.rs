@@ -1,7 +1,15 @@
-//! What does not change during a run: the background mesh, the materials, the loads and the
-//! Dirichlet conditions on the grid.
+//! What does not change during a run: the background mesh, the materials, the loads (with
+//! their [`time_function`]s) and the Dirichlet conditions on the grid — fixed on its sides,
+//! moving with the [`rigid`] bodies.
+
+pub mod rigid;
+pub mod time_function;
+
+pub use rigid::{Constraints, RigidBody};
+pub use time_function::TimeFunction;
 
 use crate::grid::Mesh;
+use crate::linalg::NONE;
 use crate::material::Material;
 
 /// Condition on one side of the grid.
@@ -23,12 +31,16 @@ pub enum SideCondition {
 pub struct Model<const D: usize> {
     pub mesh: Mesh<D>,
     pub materials: Vec<Material>,
-    /// Body force per unit mass (m/s²).
+    /// Body force per unit mass (m/s²), at full load.
     pub gravity: [f64; D],
-    /// Fixed displacement components per node.
+    /// λ(t) of the gravity load.
+    pub gravity_factor: TimeFunction,
+    /// Fixed displacement components per node (the grid's sides).
     pub fixed: Vec<[bool; D]>,
     /// Prescribed nodal forces, e.g. the consistent nodal loads of an edge traction.
     pub nodal_forces: Vec<[f64; D]>,
+    /// Bodies whose nodes move as prescribed.
+    pub rigid: Vec<RigidBody<D>>,
 }
 
 impl<const D: usize> Model<D> {
@@ -36,7 +48,44 @@ impl<const D: usize> Model<D> {
     pub fn new(mesh: Mesh<D>, materials: Vec<Material>, gravity: [f64; D]) -> Self {
         let fixed = vec![[false; D]; mesh.n_nodes()];
         let nodal_forces = vec![[0.0; D]; mesh.n_nodes()];
-        Self { mesh, materials, gravity, fixed, nodal_forces }
+        Self { mesh, materials, gravity, gravity_factor: TimeFunction::Constant, fixed, nodal_forces, rigid: Vec::new() }
+    }
+
+    /// Gravity at time t: λ(t) g.
+    pub fn gravity_at(&self, t: f64) -> [f64; D] {
+        let f = self.gravity_factor.at(t);
+        if f == 1.0 { self.gravity } else { self.gravity.map(|g| f * g) }
+    }
+
+    /// The Dirichlet conditions of a step that starts at time t: the grid's sides, then the
+    /// nodes the rigid bodies cover at t (see [`rigid`]).
+    pub fn constraints_at(&self, t: f64, out: &mut Constraints<D>) {
+        let nn = self.mesh.n_nodes();
+        out.fixed.clone_from(&self.fixed);
+        out.velocity.clear();
+        out.velocity.resize(nn, [0.0; D]);
+        out.body.clear();
+        if self.rigid.is_empty() {
+            return;
+        }
+        out.body.resize(nn, NONE);
+        // The nodes within half a cell of the box: its faces are then represented by the nearest
+        // node planes, to within half a cell, as they move through the grid.
+        let reach = (0.5 - 1e-6) * self.mesh.characteristic_size();
+        for (b, body) in self.rigid.iter().enumerate() {
+            for (i, x) in self.mesh.nodes.iter().enumerate() {
+                if !body.covers(x, t, reach) {
+                    continue;
+                }
+                out.body[i] = b as u32;
+                for c in 0..D {
+                    if body.follows[c] {
+                        out.fixed[i][c] = true;
+                        out.velocity[i][c] = body.velocity[c];
+                    }
+                }
+            }
+        }
     }
 
     /// Apply a condition on a named side. Slip needs an axis-aligned side.

@@ -1,0 +1,192 @@
+//! Ramped loads and rigid bodies with prescribed motion, from case keys: a load ramp scales
+//! gravity step by step and lets Newton take a large load in steps; the force a body reports is
+//! the reaction of the material, checked against global equilibrium and against the
+//! plane-strain modulus.
+
+use std::path::Path;
+use talus::case::{Case, build};
+use talus::simulation::{Simulation, Status, StepObserver};
+use talus::step::StepReport;
+
+fn simulation(text: &str) -> Simulation<2> {
+    let case = Case::from_str(text, Path::new("case.toml"), &[]).unwrap();
+    let b = build::<2>(&case).unwrap();
+    Simulation::new(b.model, b.particles, b.settings, b.control.step_control())
+}
+
+const RESTING: &str = r#"
+[grid]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+cell_size = 0.1
+element = "quad"
+
+[loads]
+gravity = [0.0, -10.0]
+gravity_factor = { table = [[0.0, 0.0], [1.0, 1.0], [2.0, 0.5]] }
+
+[materials.rubber]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+
+[[bodies]]
+shape = "rectangle"
+material = "rubber"
+min = [0.2, 0.2]
+max = [0.8, 0.6]
+
+[[rigid_bodies]]
+name = "floor"
+min = [0.0, 0.0]
+max = [1.0, 0.2]
+
+[solver]
+time_scheme = "quasi_static"
+dt = 0.25
+end_time = 2.0
+rel_tol = 1e-10
+"#;
+
+#[test]
+fn a_block_on_a_rigid_floor_weighs_the_ramped_gravity() {
+    // Quasi-static equilibrium of the whole grid: the internal forces sum to zero (partition of
+    // unity), so the floor carries the block's weight at the load of the step's end, λ(t) m g,
+    // to the Newton tolerance (1e-10 of the force scale) — whatever the discretisation.
+    let mut sim = simulation(RESTING);
+    let m = sim.particles.total_mass();
+    for k in 1..=8 {
+        let t = 0.25 * k as f64;
+        sim.advance_to(t, &mut ()).unwrap();
+        let lambda = if t <= 1.0 { t } else { 1.0 - 0.5 * (t - 1.0) };
+        let f = sim.stepper.body_forces()[0];
+        let w = lambda * m * 10.0;
+        eprintln!("t = {t}: floor force {f:?}, weight {w}");
+        assert!((f[1] + w).abs() < 1e-8 * m * 10.0, "t = {t}: floor force {f:?}, weight {w}");
+        assert!(f[0].abs() < 1e-8 * m * 10.0, "t = {t}: floor force {f:?}");
+    }
+    // The body does not move: its nodes and the block's base stay put.
+    let base = sim.particles.x.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+    assert!(base > 0.2 && base < 0.2 + 0.1, "{base}");
+}
+
+/// A plane-strain block between a slip floor (grid side) and a smooth platen pressed down by
+/// `strain` of its height in `steps` quasi-static steps; returns (platen force, expected).
+fn platen(element: &str, strain: f64, steps: usize) -> (f64, f64) {
+    let (e, nu, w, h) = (1e6, 0.3, 0.4, 0.6);
+    let v = strain * h;
+    let text = format!(
+        r#"
+[grid]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+cell_size = 0.1
+element = "{element}"
+
+[boundary]
+left = "slip"
+bottom = "slip"
+
+[loads]
+gravity = [0.0, 0.0]
+
+[materials.rubber]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = {e}
+poisson_ratio = {nu}
+
+[[bodies]]
+shape = "rectangle"
+material = "rubber"
+min = [0.0, 0.0]
+max = [{w}, {h}]
+
+[[rigid_bodies]]
+name = "platen"
+min = [0.0, {h}]
+max = [1.0, 0.8]
+velocity = [0.0, -{v}]
+contact = "slip"
+normal = "y"
+
+[solver]
+time_scheme = "quasi_static"
+dt = {dt}
+end_time = 1.0
+rel_tol = 1e-10
+"#,
+        dt = 1.0 / steps as f64
+    );
+    let mut sim = simulation(&text);
+    sim.advance_to(1.0, &mut ()).unwrap();
+    let f = sim.stepper.body_forces()[0];
+    // Uniaxial stress in the plane, plane strain out of it: σ_yy = E/(1 − ν²) ε_yy; the block
+    // presses the platen up.
+    (f[1], e / (1.0 - nu * nu) * strain * w)
+}
+
+#[test]
+fn a_smooth_platen_measures_the_plane_strain_modulus() {
+    // The compression is uniform, so linear elements represent it exactly and the only
+    // departure from the small-strain modulus is the finite strain: O(ε) relative (ε = 1e-4:
+    // the Neo-Hookean secant modulus differs by ~1e-4; bound 1e-3).
+    for element in ["quad", "triangle"] {
+        for steps in [1, 4] {
+            let (f, expect) = platen(element, 1e-4, steps);
+            eprintln!("{element}, {steps} steps: platen force {f:.6e}, expected {expect:.6e}, ratio − 1 = {:.2e}", f / expect - 1.0);
+            assert!((f / expect - 1.0).abs() < 1e-3, "{element}, {steps} steps: platen force {f}, expected {expect}");
+        }
+    }
+}
+
+#[test]
+fn a_stick_body_carries_what_it_covers() {
+    // A stick body covering a whole block moves it rigidly: every point by V t (the nodes it
+    // covers move by V Δt each step, the shape functions sum to one), and it takes no force
+    // without gravity (a rigid motion strains nothing).
+    let text = RESTING
+        .replace("gravity = [0.0, -10.0]", "gravity = [0.0, 0.0]")
+        .replace("min = [0.0, 0.0]\nmax = [1.0, 0.2]", "min = [0.1, 0.1]\nmax = [0.9, 0.7]\nvelocity = [0.1, 0.05]");
+    let mut sim = simulation(&text);
+    let x0 = sim.particles.x.clone();
+    sim.advance_to(0.5, &mut ()).unwrap();
+    for (x, x0) in sim.particles.x.iter().zip(&x0) {
+        assert!((x[0] - x0[0] - 0.05).abs() < 1e-12 && (x[1] - x0[1] - 0.025).abs() < 1e-12, "{x0:?} → {x:?}");
+    }
+    let f = sim.stepper.body_forces()[0];
+    assert!(f[0].abs() < 1e-9 && f[1].abs() < 1e-9, "{f:?}");
+}
+
+#[test]
+fn the_cantilever_loaded_at_once_or_by_a_ramp_converges_within_the_default_cap() {
+    // The shipped cantilever loaded statically at once once needed 29 Newton iterations, beyond
+    // the default cap of 20: the bending step leaves a large residual in the stiff axial
+    // direction (|r| 3.6 → 85 → 3e-3), which the residual-norm line search halved away. With
+    // the energy criterion of the irreducible line search (step::newton) it converges in 9.
+    // Ramped over five pseudo-time steps, every step takes fewer iterations than that.
+    struct Iterations(Vec<usize>);
+    impl StepObserver for Iterations {
+        fn step_done(&mut self, _: &Status, r: &StepReport) {
+            self.0.push(r.newton.iterations);
+        }
+    }
+    let run = |sets: &[&str]| {
+        let mut o: Vec<String> = ["solver.time_scheme=\"quasi_static\"", "solver.end_time=1.0"].iter().map(|s| s.to_string()).collect();
+        o.extend(sets.iter().map(|s| s.to_string()));
+        let case = Case::load(Path::new("cases/cantilever.toml"), &o).unwrap();
+        let b = build::<2>(&case).unwrap();
+        let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
+        let mut its = Iterations(Vec::new());
+        sim.advance_to(1.0, &mut its).unwrap();
+        assert_eq!(sim.stats.step_cuts, 0, "{sets:?}: a step was cut");
+        its.0
+    };
+    let at_once = run(&["solver.dt=1.0", "solver.max_step_cuts=0"]);
+    let ramped = run(&["solver.dt=0.2", "loads.gravity_factor={ramp = 1.0}"]);
+    eprintln!("at once: {at_once:?} iterations; ramped over 5 steps: {ramped:?}");
+    assert_eq!(at_once.len(), 1);
+    assert_eq!(ramped.len(), 5);
+    assert!(ramped.iter().all(|&n| n < at_once[0]), "{at_once:?} {ramped:?}");
+}
