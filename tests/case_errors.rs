@@ -207,4 +207,6 @@ fn rigid_bodies_and_load_factors_name_what_is_wrong() {
     expect(&["loads.gravity_factor={ramp = -1.0}"], &["loads.gravity_factor", "Ramp(-1.0)", "positive"]);
     expect(&["loads.gravity_factor={table = [[1.0, 0.0], [0.5, 1.0]]}"], &["loads.gravity_factor", "increase"]);
     expect(&["loads.gravity_factor=\"linear\""], &["loads.gravity_factor", "unknown variant"]);
+    expect(&["boundary.bottom={friction = -0.1}"], &["boundary.bottom", "Friction(-0.1)", "≥ 0"]);
+    expect(&["boundary.bottom={friction = \"high\"}"], &["boundary.bottom", "invalid type"]);
 }

@@ -2,6 +2,7 @@
 //! their [`time_function`]s) and the Dirichlet conditions on the grid — fixed on its sides,
 //! moving with the [`rigid`] bodies.
 
+pub mod friction;
 pub mod rigid;
 pub mod time_function;
 
@@ -13,7 +14,7 @@ use crate::linalg::NONE;
 use crate::material::Material;
 
 /// Condition on one side of the grid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SideCondition {
     /// No condition.
@@ -23,6 +24,19 @@ pub enum SideCondition {
     Fixed,
     /// Slip (no penetration): the normal component fixed.
     Slip,
+    /// No penetration, and Coulomb friction of this coefficient μ against sliding
+    /// (see [`friction`]).
+    Friction(f64),
+}
+
+/// A grid node on a frictional side: the normal component `axis` is fixed, the others slide
+/// against Coulomb friction μ. `outward` is the sign of the side's outward normal along `axis`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrictionNode {
+    pub node: u32,
+    pub axis: u8,
+    pub outward: f64,
+    pub mu: f64,
 }
 
 /// Mesh, materials, loads and Dirichlet conditions in D dimensions. Loads are per unit
@@ -41,6 +55,8 @@ pub struct Model<const D: usize> {
     pub nodal_forces: Vec<[f64; D]>,
     /// Bodies whose nodes move as prescribed.
     pub rigid: Vec<RigidBody<D>>,
+    /// Nodes of frictional sides.
+    pub friction: Vec<FrictionNode>,
 }
 
 impl<const D: usize> Model<D> {
@@ -48,7 +64,16 @@ impl<const D: usize> Model<D> {
     pub fn new(mesh: Mesh<D>, materials: Vec<Material>, gravity: [f64; D]) -> Self {
         let fixed = vec![[false; D]; mesh.n_nodes()];
         let nodal_forces = vec![[0.0; D]; mesh.n_nodes()];
-        Self { mesh, materials, gravity, gravity_factor: TimeFunction::Constant, fixed, nodal_forces, rigid: Vec::new() }
+        Self {
+            mesh,
+            materials,
+            gravity,
+            gravity_factor: TimeFunction::Constant,
+            fixed,
+            nodal_forces,
+            rigid: Vec::new(),
+            friction: Vec::new(),
+        }
     }
 
     /// Gravity at time t: λ(t) g.
@@ -94,7 +119,7 @@ impl<const D: usize> Model<D> {
         let comps: Vec<usize> = match cond {
             SideCondition::Free => vec![],
             SideCondition::Fixed => (0..D).collect(),
-            SideCondition::Slip => {
+            SideCondition::Slip | SideCondition::Friction(_) => {
                 let n = s.normal;
                 // The one axis the normal has a component along.
                 let along: Vec<usize> = (0..D).filter(|&k| n[k].abs() >= 1e-12).collect();
@@ -108,6 +133,21 @@ impl<const D: usize> Model<D> {
         for &node in &s.nodes.clone() {
             for &c in &comps {
                 self.fixed[node as usize][c] = true;
+            }
+        }
+        if let SideCondition::Friction(mu) = cond {
+            if !(mu.is_finite() && mu >= 0.0) {
+                return Err(format!("a friction coefficient must be a number ≥ 0 (got {mu})"));
+            }
+            let axis = comps[0];
+            // A node shared with a side already fixed in a tangential component (a corner) has
+            // nothing to slide along there: it stays as that side leaves it.
+            for &node in &s.nodes {
+                if (0..D).any(|c| c != axis && self.fixed[node as usize][c]) {
+                    continue;
+                }
+                self.friction.retain(|f| f.node != node);
+                self.friction.push(FrictionNode { node, axis: axis as u8, outward: s.normal[axis].signum(), mu });
             }
         }
         Ok(())

@@ -196,6 +196,9 @@ pub struct Stepper<const D: usize> {
     /// Force of the material on each rigid body after the last step.
     body_forces: BodyForces<D>,
     nodal_internal: Vec<[f64; D]>,
+    /// Frictional side nodes of the current step (see [`newton::NewtonInput::friction`]).
+    friction: Vec<(crate::model::FrictionNode, [u32; 2])>,
+    friction_mask: Vec<bool>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -217,6 +220,8 @@ impl<const D: usize> Stepper<D> {
             constraints: Constraints::default(),
             body_forces: Vec::new(),
             nodal_internal: Vec::new(),
+            friction: Vec::new(),
+            friction_mask: Vec::new(),
         }
     }
 
@@ -353,6 +358,28 @@ impl<const D: usize> Stepper<D> {
             }
         }
 
+        // Frictional sides: their active nodes whose normal component is held, with the
+        // equations of the tangential components.
+        self.friction.clear();
+        self.friction_mask.clear();
+        if !model.friction.is_empty() {
+            self.friction_mask.resize(nn, false);
+            for f in &model.friction {
+                let (n, k) = (f.node as usize, f.axis as usize);
+                if !self.nodal.active[n] || !cons.fixed[n][k] {
+                    continue;
+                }
+                let mut eqs = [crate::linalg::NONE; 2];
+                for (j, c) in (0..D).filter(|&c| c != k).enumerate() {
+                    eqs[j] = system.dofs.get(f.node, c);
+                }
+                if eqs.iter().all(|&g| g == crate::linalg::NONE) {
+                    continue;
+                }
+                self.friction.push((*f, eqs));
+                self.friction_mask[n] = true;
+            }
+        }
         let symmetric = !mixed && model.materials.iter().all(|m| m.law.symmetric_tangent());
         let input = NewtonInput {
             asm: AssemblyInput {
@@ -375,6 +402,8 @@ impl<const D: usize> Stepper<D> {
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
             previous_internal: self.previous_internal,
             potential: !mixed,
+            friction: &self.friction,
+            friction_mask: &self.friction_mask,
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {

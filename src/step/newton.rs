@@ -39,7 +39,9 @@ use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
 use super::p2g::NodalFields;
 use super::settings::StepSettings;
 use super::time_scheme::Integrator;
-use crate::linalg::{LinearSolver, Pattern, SystemMatrix};
+use crate::linalg::{LinearSolver, NONE, Pattern, SystemMatrix};
+use crate::model::FrictionNode;
+use crate::model::friction::resistance;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -71,6 +73,10 @@ pub struct NewtonInput<'a, const D: usize> {
     /// The equations are the stationarity of a potential (irreducible formulation): the line
     /// search may accept a step by the potential's slope.
     pub potential: bool,
+    /// Nodes of frictional sides with the equations of their tangential components (up to two;
+    /// NONE where fixed), and the mask of those nodes over the mesh.
+    pub friction: &'a [(FrictionNode, [u32; 2])],
+    pub friction_mask: &'a [bool],
 }
 
 #[derive(Clone, Debug, Default)]
@@ -173,6 +179,9 @@ pub fn solve<const D: usize>(
                 res += (work.r[g] * inp.pressure_scale).powi(2);
             }
         }
+        if !inp.friction.is_empty() {
+            res = add_friction(inp, du, pi, tangent, work, res);
+        }
         rep.assemble_s += t0.elapsed().as_secs_f64();
         let res = res.sqrt();
         if it == 0 && tangent {
@@ -262,4 +271,64 @@ fn shift<const D: usize>(eq: &[Equation], delta: &[f64], by: f64, du: &mut [[f64
             pi[node as usize] += d;
         }
     }
+}
+
+/// Add the frictional sides' resistance (crate::model::friction) to the residual of their
+/// nodes' tangential equations and, with `tangent`, its derivative to the diagonal; returns the
+/// updated squared residual norm `res2`.
+fn add_friction<const D: usize>(
+    inp: &NewtonInput<'_, D>,
+    du: &[[f64; D]],
+    pi: &[f64],
+    tangent: bool,
+    work: &mut NewtonWork,
+    mut res2: f64,
+) -> f64 {
+    let mut f_int: Vec<[f64; D]> = Vec::new();
+    super::assemble::nodal_internal_forces(&inp.asm, du, pi, inp.friction_mask, &mut f_int);
+    let nodal = inp.nodal;
+    // Each node's compressive reaction, and per side (axis, outward sign) the net normal force
+    // and the sum of the compressive parts (see crate::model::friction on the rescaling).
+    let side = |f: &FrictionNode| 2 * f.axis as usize + (f.outward > 0.0) as usize;
+    let mut net = [0.0f64; 6];
+    let mut pressing = [0.0f64; 6];
+    let reactions: Vec<f64> = inp
+        .friction
+        .iter()
+        .map(|(f, _)| {
+            let (n, k) = (f.node as usize, f.axis as usize);
+            // Positive where the material presses on the side: the reaction of the fixed
+            // component points inwards, against the outward normal.
+            let r = -f.outward * (f_int[n][k] - nodal.f_ext[n][k]);
+            net[side(f)] += r;
+            pressing[side(f)] += r.max(0.0);
+            r
+        })
+        .collect();
+    for ((f, eqs), r) in inp.friction.iter().zip(reactions) {
+        let (n, k) = (f.node as usize, f.axis as usize);
+        let s = side(f);
+        let normal = if pressing[s] > 0.0 { r.max(0.0) * net[s].max(0.0) / pressing[s] } else { 0.0 };
+        let tangential: Vec<usize> = (0..D).filter(|&c| c != k).collect();
+        let mut v = [0.0; 2];
+        let mut dv = [0.0; 2];
+        for (j, &c) in tangential.iter().enumerate() {
+            (v[j], dv[j]) = inp.integ.end_velocity(du[n][c], nodal.v[n][c], nodal.a[n][c]);
+        }
+        let (force, slope) = resistance(f.mu, normal, v);
+        for j in 0..tangential.len() {
+            let g = eqs[j];
+            if g == NONE {
+                continue;
+            }
+            let g = g as usize;
+            res2 -= work.r[g] * work.r[g];
+            work.r[g] += force[j];
+            res2 += work.r[g] * work.r[g];
+            if tangent {
+                work.values[inp.pattern.diag[g] as usize] += slope[j] * dv[j];
+            }
+        }
+    }
+    res2.max(0.0)
 }

@@ -59,6 +59,17 @@ impl Integrator {
         if self.dynamic { m * (1.0 - self.alpha_m) * self.c0 } else { 0.0 }
     }
 
+    /// The velocity at the end of the step reached by the increment `du`, and ∂v/∂Δu: Newmark's
+    /// v_{n+1} in a dynamic run, Δu/Δt (the pseudo-velocity) in a quasi-static one.
+    #[inline]
+    pub fn end_velocity(&self, du: f64, v: f64, a: f64) -> (f64, f64) {
+        if self.dynamic {
+            (self.velocity(v, a, self.acceleration(du, v, a)), self.gamma * self.dt * self.c0)
+        } else {
+            (du / self.dt, 1.0 / self.dt)
+        }
+    }
+
     #[inline]
     pub fn velocity(&self, v: f64, a_old: f64, a_new: f64) -> f64 {
         if self.dynamic { v + self.dt * ((1.0 - self.gamma) * a_old + self.gamma * a_new) } else { 0.0 }
