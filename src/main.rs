@@ -73,8 +73,8 @@ enum Command {
         /// The run's output folder.
         dir: PathBuf,
         /// Snapshot times to draw, in T (or seconds when the case has no [scales]); the last
-        /// snapshot is always added [default: T = 0,0.2,0.4,0.6,0.8; without scales 0, ¼, ½, ¾
-        /// of the run's last snapshot time]
+        /// snapshot is always added. Without it: T = 0, 0.2, 0.4, 0.6, 0.8, or (no scales) 0, ¼,
+        /// ½ and ¾ of the run's last snapshot time
         #[arg(long, value_delimiter = ',', value_parser = clock, allow_hyphen_values = true)]
         at: Option<Vec<f64>>,
     },
@@ -87,7 +87,7 @@ enum Command {
         #[arg(long, default_value = "out/compare")]
         out: PathBuf,
         /// Times of the configuration panels (T, or seconds without [scales]); the last snapshot is
-        /// always added [default: as `talus plot`, from the first run]
+        /// always added. Without it: those `talus plot` picks, from the first run
         #[arg(long, value_delimiter = ',', value_parser = clock, allow_hyphen_values = true)]
         at: Option<Vec<f64>>,
         /// Only curves and the table.
@@ -364,7 +364,11 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         sides.push(("front", bd.front.unwrap_or_default()));
         sides.push(("back", bd.back.unwrap_or_default()));
     }
-    println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", talus::case::spelt(c))).collect::<Vec<_>>().join(", "));
+    let said = |c: &talus::model::SideCondition| match c {
+        talus::model::SideCondition::Friction(mu) => format!("friction μ = {mu}"),
+        other => talus::case::spelt(other),
+    };
+    println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
     println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
     for r in &b.model.rigid {

@@ -93,7 +93,8 @@ fn bad_flags_are_refused_by_name() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// The default `--help` shows for a list flag, given back to the flag, is accepted.
+/// A list flag left out works, and the default `--help` shows for it, if any, given back to the
+/// flag, is accepted.
 #[test]
 fn help_defaults_are_accepted() {
     let root = tmp("help");
@@ -106,14 +107,18 @@ fn help_defaults_are_accepted() {
     for (sub, flag) in [("plot", "--at"), ("compare", "--at")] {
         let help = text(&talus(&[sub, "--help"]));
         let line = help.lines().find(|l| l.trim_start().starts_with(flag)).unwrap_or_else(|| panic!("{sub} --help: no {flag}"));
-        let shown = line.split("[default: ").nth(1).and_then(|r| r.split(']').next()).unwrap_or_else(|| panic!("{line}"));
-        let mut args = vec![sub, out.to_str().unwrap(), flag, shown];
         let cmp = root.join("compare");
+        let mut args = vec![sub, out.to_str().unwrap()];
         if sub == "compare" {
             args.extend(["--out", cmp.to_str().unwrap()]);
         }
         let o = talus(&args);
-        assert!(o.status.success(), "{sub} {flag} {shown} (the help's default) refused:\n{}", text(&o));
+        assert!(o.status.success(), "{sub} without {flag} failed:\n{}", text(&o));
+        if let Some(shown) = line.split("[default: ").nth(1).and_then(|r| r.split(']').next()) {
+            args.extend([flag, shown]);
+            let o = talus(&args);
+            assert!(o.status.success(), "{sub} {flag} {shown} (the help's default) refused:\n{}", text(&o));
+        }
     }
     std::fs::remove_dir_all(&root).ok();
 }

@@ -135,7 +135,7 @@ fn figures_are_fit_for_a_paper() {
     assert_eq!(strain.matches("<image").count(), 3);
     let energy = read(&fine.join("energy.svg"));
     assert!(texts(&energy).iter().any(|t| t.content == "energy (J/m)"));
-    assert!(texts(&energy).iter().any(|t| t.content == "T = t / √(h₀/g) (–)"), "no unit on the time axis");
+    assert!(texts(&energy).iter().any(|t| t.content == "T = t √(g h₀) / l₀ (–)"), "no unit on the time axis");
     check_legend(&energy, &["kinetic (points)", "kinetic (grid)", "stored (strain)"], "energy");
 
     // `talus compare` of two runs of one formulation: told apart by their folders' names.

@@ -20,7 +20,10 @@ pub struct RunOutput {
 impl RunOutput {
     pub fn open(dir: &Path) -> Result<Self, String> {
         let series = read_series(&dir.join("time_series.csv"))?;
-        let snapshots = read_pvd(&dir.join("particles.pvd"))?;
+        // A run with `output.vtu = false` has a time series but no snapshots: its curves and
+        // table can still be drawn.
+        let pvd = dir.join("particles.pvd");
+        let snapshots = if pvd.exists() { read_pvd(&pvd)? } else { Vec::new() };
         let summary: serde_json::Value = std::fs::read_to_string(dir.join("summary.json"))
             .ok()
             .and_then(|s| serde_json::from_str(&s).ok())
@@ -116,7 +119,7 @@ impl RunOutput {
 
     /// The time axis' label, with its unit.
     fn clock_axis(&self) -> &'static str {
-        if self.series.column("T").is_some() { "T = t / √(h₀/g) (–)" } else { "t (s)" }
+        if self.series.column("T").is_some() { "T = t √(g h₀) / l₀ (–)" } else { "t (s)" }
     }
 
     /// The energy unit: per metre of depth in plane strain.
