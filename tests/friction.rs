@@ -2,15 +2,9 @@
 //! down a tilted floor accelerates at g (sin θ − μ cos θ) or sticks when tan θ < μ; a block
 //! pushed along a rough floor by a rigid pusher needs exactly μ m g.
 
-use std::path::Path;
-use talus::case::{Case, build};
+mod common;
+use common::simulation;
 use talus::simulation::Simulation;
-
-fn simulation(text: &str) -> Simulation<2> {
-    let case = Case::from_str(text, Path::new("case.toml"), &[]).unwrap();
-    let b = build::<2>(&case).unwrap();
-    Simulation::new(b.model, b.particles, b.settings, b.control.step_control())
-}
 
 /// An elastic block 0.4 × 0.2 m (80 kg/m) on a floor of friction μ, gravity ramped up over
 /// `ramp` seconds (a block dropped under full gravity would ring on the floor, and a bilateral
@@ -72,7 +66,7 @@ fn a_block_slides_down_a_tilted_floor_at_coulombs_rate_or_sticks() {
     let gravity = [g * theta.sin(), -g * theta.cos()];
     let t = 0.2;
     for mu in [0.0, 0.3, 0.7] {
-        let mut sim = simulation(&block(mu, gravity, ramp, "bossak", ""));
+        let mut sim = simulation::<2>(&block(mu, gravity, ramp, "bossak", ""));
         let x0 = mean_x(&sim);
         sim.advance_to(t, &mut ()).unwrap();
         let moved = mean_x(&sim) - x0;
@@ -109,7 +103,7 @@ contact = "slip"
 normal = "x"
 "#;
     let text = block(mu, [0.0, -g], 1.0, "quasi_static", pusher).replace("dt = 1e-3", "dt = 1.0");
-    let mut sim = simulation(&text);
+    let mut sim = simulation::<2>(&text);
     let m = sim.particles.total_mass();
     for k in 2..=4 {
         sim.advance_to(k as f64, &mut ()).unwrap();

@@ -3,16 +3,12 @@
 //! the reaction of the material, checked against global equilibrium and against the
 //! plane-strain modulus.
 
+mod common;
+use common::simulation;
 use std::path::Path;
 use talus::case::{Case, build};
 use talus::simulation::{Simulation, Status, StepObserver};
 use talus::step::StepReport;
-
-fn simulation(text: &str) -> Simulation<2> {
-    let case = Case::from_str(text, Path::new("case.toml"), &[]).unwrap();
-    let b = build::<2>(&case).unwrap();
-    Simulation::new(b.model, b.particles, b.settings, b.control.step_control())
-}
 
 const RESTING: &str = r#"
 [grid]
@@ -54,7 +50,7 @@ fn a_block_on_a_rigid_floor_weighs_the_ramped_gravity() {
     // Quasi-static equilibrium of the whole grid: the internal forces sum to zero (partition of
     // unity), so the floor carries the block's weight at the load of the step's end, λ(t) m g,
     // to the Newton tolerance (1e-10 of the force scale) — whatever the discretisation.
-    let mut sim = simulation(RESTING);
+    let mut sim = simulation::<2>(RESTING);
     let m = sim.particles.total_mass();
     for k in 1..=8 {
         let t = 0.25 * k as f64;
@@ -119,7 +115,7 @@ rel_tol = 1e-10
 "#,
         dt = 1.0 / steps as f64
     );
-    let mut sim = simulation(&text);
+    let mut sim = simulation::<2>(&text);
     sim.advance_to(1.0, &mut ()).unwrap();
     let f = sim.stepper.body_forces()[0];
     // Uniaxial stress in the plane, plane strain out of it: σ_yy = E/(1 − ν²) ε_yy; the block
@@ -149,7 +145,7 @@ fn a_stick_body_carries_what_it_covers() {
     let text = RESTING
         .replace("gravity = [0.0, -10.0]", "gravity = [0.0, 0.0]")
         .replace("min = [0.0, 0.0]\nmax = [1.0, 0.2]", "min = [0.1, 0.1]\nmax = [0.9, 0.7]\nvelocity = [0.1, 0.05]");
-    let mut sim = simulation(&text);
+    let mut sim = simulation::<2>(&text);
     let x0 = sim.particles.x.clone();
     sim.advance_to(0.5, &mut ()).unwrap();
     for (x, x0) in sim.particles.x.iter().zip(&x0) {

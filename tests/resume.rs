@@ -184,3 +184,67 @@ fn a_damaged_checkpoint_is_refused_naming_it() {
     assert!(run(&c, &opts(&dir, true, None), &mut ()).unwrap().finished);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_run_with_a_rigid_body_a_ramp_and_friction_stopped_twice_is_the_same_run() {
+    // The constraints of a step depend on the clock (the body's position) and a ramp scales the
+    // load: the resumed run must rebuild both as the run never stopped did.
+    let text = r#"
+[grid]
+min = [0.0, 0.0]
+max = [1.0, 0.4]
+cell_size = 0.05
+element = "triangle"
+
+[boundary]
+bottom = { friction = 0.4 }
+
+[loads]
+gravity_factor = { ramp = 2.0 }
+
+[materials.clay]
+model = "drucker_prager"
+density = 2000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+friction_angle = 20.0
+cohesion = 5e3
+
+[[bodies]]
+shape = "rectangle"
+material = "clay"
+min = [0.2, 0.0]
+max = [0.6, 0.2]
+
+[[rigid_bodies]]
+name = "pusher"
+min = [0.2, 0.05]
+max = [0.2, 0.3]
+velocity = [0.01, 0.0]
+contact = "slip"
+normal = "x"
+
+[solver]
+time_scheme = "quasi_static"
+dt = 1.0
+end_time = 6.0
+
+[output]
+every = 1.0
+"#;
+    let case = || Case::from_str(text, Path::new("pusher.toml"), &[]).unwrap();
+    let whole = tmp("pusher-whole");
+    let s = run(&case(), &opts(&whole, false, None), &mut ()).unwrap();
+    // It needs step cuts (21 of them: Drucker-Prager against the floor's friction), which a
+    // resumed run must take the same way.
+    assert!(s.finished && s.step_cuts > 0, "{s:?}");
+    let pieces = tmp("pusher-pieces");
+    for (k, t) in [2.0, 4.5].into_iter().enumerate() {
+        let part = run(&case(), &opts(&pieces, k > 0, Some(t)), &mut ()).unwrap();
+        assert!(!part.finished, "stop at {t}");
+    }
+    run(&case(), &opts(&pieces, true, None), &mut ()).unwrap();
+    same_run(&whole, &pieces, "pusher, stopped at 2 and 4.5");
+    std::fs::remove_dir_all(&whole).ok();
+    std::fs::remove_dir_all(&pieces).ok();
+}

@@ -309,14 +309,14 @@ fn add_friction<const D: usize>(
         let (n, k) = (f.node as usize, f.axis as usize);
         let s = side(f);
         let normal = if pressing[s] > 0.0 { r.max(0.0) * net[s].max(0.0) / pressing[s] } else { 0.0 };
-        let tangential: Vec<usize> = (0..D).filter(|&c| c != k).collect();
+        // The tangential components, in the order of `eqs`.
         let mut v = [0.0; 2];
         let mut dv = [0.0; 2];
-        for (j, &c) in tangential.iter().enumerate() {
+        for (j, c) in (0..D).filter(|&c| c != k).enumerate() {
             (v[j], dv[j]) = inp.integ.end_velocity(du[n][c], nodal.v[n][c], nodal.a[n][c]);
         }
         let (force, slope) = resistance(f.mu, normal, v);
-        for j in 0..tangential.len() {
+        for j in 0..D - 1 {
             let g = eqs[j];
             if g == NONE {
                 continue;

@@ -6,6 +6,7 @@ use talus::material::{Law, Material, NeoHookean};
 use talus::model::{Model, SideCondition};
 use talus::particles::Particles;
 use talus::particles::generate::{BodyShape, seed_points};
+use talus::simulation::Simulation;
 
 pub fn grid<const D: usize>(min: [f64; D], max: [f64; D], h: f64, kind: ElementKind, diagonal: Diagonal) -> Mesh<D> {
     let cells: [usize; D] = std::array::from_fn(|k| ((max[k] - min[k]) / h).round() as usize);
@@ -88,3 +89,10 @@ left_edge = -0.06
 right_edge = 0.06
 rest_fraction = 1e-3
 "#;
+
+/// A simulation of a case given as TOML text (in D dimensions), as `talus run` would build it.
+pub fn simulation<const D: usize>(text: &str) -> Simulation<D> {
+    let case = talus::case::Case::from_str(text, std::path::Path::new("case.toml"), &[]).unwrap();
+    let b = talus::case::build::<D>(&case).unwrap();
+    Simulation::new(b.model, b.particles, b.settings, b.control.step_control())
+}
