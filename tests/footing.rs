@@ -45,8 +45,8 @@ fn a_rough_footing_reaches_prandtls_bearing_capacity() {
     }
     // Measured: 1.082 on B/10, 0.993 on B/20 — within the 5% on B/20, and B/10 within
     // twice that. This is not yet mesh convergence: on B/40 the same 1 mm steps reach only 0.89
-    // by 20 mm (10 mm steps: 0.95, rising), the cell-crossing error of the linear basis in the
-    // plastic zone (docs/verification.md, "Strip footing").
+    // by 20 mm (10 mm steps: 0.95, rising), a loss with re-mapping in the plastic zone that the
+    // irreducible element does not show (docs/verification.md, "Strip footing").
     assert!((peaks[0] - 1.0).abs() < 0.10, "{peaks:?}");
     assert!((peaks[1] - 1.0).abs() < 0.05, "{peaks:?}");
 }
