@@ -371,6 +371,17 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
     println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
+    for (t, spec) in b.model.tractions.iter().zip(&case.spec.loads.tractions) {
+        let total: Vec<String> = (0..D).map(|c| format!("{:.4e}", t.forces.iter().map(|(_, f)| f[c]).sum::<f64>())).collect();
+        let ramp = if t.factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", t.factor) };
+        println!(
+            "  traction   {} side, {} nodes, resultant ({}) {}{ramp}",
+            spec.side,
+            t.forces.len(),
+            total.join(", "),
+            if D == 2 { "N/m" } else { "N" }
+        );
+    }
     for r in &b.model.rigid {
         let contact = match r.follows.iter().filter(|&&f| f).count() {
             n if n == D => "stick".to_string(),

@@ -207,6 +207,16 @@ fn rigid_bodies_and_load_factors_name_what_is_wrong() {
     expect(&["loads.gravity_factor={ramp = -1.0}"], &["loads.gravity_factor", "Ramp(-1.0)", "positive"]);
     expect(&["loads.gravity_factor={table = [[1.0, 0.0], [0.5, 1.0]]}"], &["loads.gravity_factor", "increase"]);
     expect(&["loads.gravity_factor=\"linear\""], &["loads.gravity_factor", "unknown variant"]);
+    let traction = |t: &str| {
+        let text = format!("{BASE}\n[[loads.tractions]]\n{t}\n");
+        Case::from_str(&text, Path::new("case.toml"), &[]).and_then(|c| validate(&c).map(|_| ())).unwrap_err().to_string()
+    };
+    let e = traction("side = \"roof\"\ntraction = [0.0, -1.0]");
+    assert!(e.contains("loads.tractions[0].side") && e.contains("roof") && e.contains("one of"), "{e}");
+    let e = traction("side = \"top\"\ntraction = [0.0, -1.0]\nmin = [5.0, 0.5]\nmax = [6.0, 0.5]");
+    assert!(e.contains("loads.tractions[0].min") && e.contains("no node"), "{e}");
+    let e = traction("side = \"top\"\ntraction = [0.0, -1.0]\nmin = [0.0, 0.5]");
+    assert!(e.contains("both min and max"), "{e}");
     expect(&["boundary.bottom={friction = -0.1}"], &["boundary.bottom", "Friction(-0.1)", "≥ 0"]);
     expect(&["boundary.bottom={friction = \"high\"}"], &["boundary.bottom", "invalid type"]);
 }

@@ -186,3 +186,111 @@ fn the_cantilever_loaded_at_once_or_by_a_ramp_converges_within_the_default_cap()
     assert_eq!(ramped.len(), 5);
     assert!(ramped.iter().all(|&n| n < at_once[0]), "{at_once:?} {ramped:?}");
 }
+
+#[test]
+fn a_pressure_on_the_top_side_compresses_a_block_at_the_plane_strain_modulus() {
+    // The block fills the grid [0, 0.4] × [0, 0.6]; rollers on the left and bottom, a pressure p
+    // on the top side ramped over 2 quasi-static steps: uniaxial stress σ_yy = −p (plane strain,
+    // p/E = 1e-4: the finite-strain departure is O(1e-4), bound 1e-3). The nodal loads' resultant
+    // is p W to round-off.
+    let (e, nu, p, w, h) = (1e6, 0.3, 100.0, 0.4, 0.6);
+    let text = format!(
+        r#"
+[grid]
+min = [0.0, 0.0]
+max = [{w}, {h}]
+cell_size = 0.05
+element = "triangle"
+
+[boundary]
+left = "slip"
+bottom = "slip"
+
+[loads]
+gravity = [0.0, 0.0]
+
+[[loads.tractions]]
+side = "top"
+traction = [0.0, -{p}]
+factor = {{ ramp = 2.0 }}
+
+[materials.rubber]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = {e}
+poisson_ratio = {nu}
+
+[[bodies]]
+shape = "rectangle"
+material = "rubber"
+min = [0.0, 0.0]
+max = [{w}, {h}]
+
+[solver]
+time_scheme = "quasi_static"
+dt = 1.0
+end_time = 2.0
+rel_tol = 1e-10
+"#
+    );
+    let mut sim = simulation::<2>(&text);
+    let total: f64 = sim.model.tractions[0].forces.iter().map(|(_, f)| f[1]).sum();
+    assert!((total + p * w).abs() < 1e-12 * p * w, "resultant {total}");
+    sim.advance_to(2.0, &mut ()).unwrap();
+    // Uniaxial stress: every point settles in proportion to its height, u_y = −p y (1 − ν²)/E
+    // (y its reference height; the points above a tenth of the block).
+    let mut worst = 0.0f64;
+    for (u, x) in sim.particles.u.iter().zip(&sim.particles.x) {
+        let y0 = x[1] - u[1];
+        if y0 > 0.1 * h {
+            worst = worst.max((u[1] / (-p * y0 * (1.0 - nu * nu) / e) - 1.0).abs());
+        }
+    }
+    eprintln!("largest relative departure from u_y = −p y (1 − ν²)/E: {worst:.3e}");
+    assert!(worst < 1e-3, "{worst}");
+
+    // Part of a side: a strip [0, 0.1] of the top carries p over 0.1 m exactly.
+    let strip = text.replace("factor = { ramp = 2.0 }", "min = [0.0, 0.6]\nmax = [0.1, 0.6]");
+    let sim = simulation::<2>(&strip);
+    let total: f64 = sim.model.tractions[0].forces.iter().map(|(_, f)| f[1]).sum();
+    assert!((total + p * 0.1).abs() < 1e-12 * p, "strip resultant {total}");
+
+    // 3D: a pressure on a 0.3 × 0.2 m² patch of the top of a 0.4 × 0.4 m² grid (hexahedra and
+    // tetrahedra alike) has the resultant p × 0.06 m².
+    for element in ["hexahedron", "tetrahedron"] {
+        let text = format!(
+            r#"
+[grid]
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.4, 0.2]
+cell_size = 0.05
+element = "{element}"
+
+[[loads.tractions]]
+side = "top"
+traction = [0.0, 0.0, -{p}]
+min = [0.05, 0.1, 0.2]
+max = [0.35, 0.3, 0.2]
+
+[materials.rubber]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+
+[[bodies]]
+shape = "box"
+material = "rubber"
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.4, 0.2]
+
+[solver]
+dt = 1e-3
+end_time = 1e-3
+"#
+        );
+        let sim = simulation::<3>(&text);
+        let total: f64 = sim.model.tractions[0].forces.iter().map(|(_, f)| f[2]).sum();
+        assert!((total + p * 0.06).abs() < 1e-12 * p, "{element}: resultant {total}");
+    }
+}

@@ -289,6 +289,26 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         }
     }
 
+    // Tractions on the grid's sides.
+    for (i, tr) in s.loads.tractions.iter().enumerate() {
+        let key = |k: &str| format!("loads.tractions[{i}].{k}");
+        let names: Vec<&str> = side_names(D).iter().flat_map(|&(lo, hi)| [lo, hi]).collect();
+        c.require(names.contains(&tr.side.as_str()), &key("side"), &tr.side, &format!("must be one of {names:?}"))?;
+        let traction: [f64; D] = c.vector(&key("traction"), &tr.traction)?;
+        let within = match (&tr.min, &tr.max) {
+            (None, None) => None,
+            (Some(lo), Some(hi)) => {
+                let lo: [f64; D] = c.vector(&key("min"), lo)?;
+                let hi: [f64; D] = c.vector(&key("max"), hi)?;
+                c.require((0..D).all(|k| hi[k] >= lo[k]), &key("max"), &tr.max, "must not be below min along any axis")?;
+                Some((lo, hi))
+            }
+            _ => return Err(c.err(key("min"), &tr.min, "give both min and max, or neither")),
+        };
+        tr.factor.check().map_err(|m| c.err(key("factor"), &tr.factor, m))?;
+        model.add_side_traction(&tr.side, traction, within, tr.factor.clone()).map_err(|m| c.err(key("min"), &tr.min, m))?;
+    }
+
     // Rigid bodies.
     for (i, r) in s.rigid_bodies.iter().enumerate() {
         let key = |k: &str| format!("rigid_bodies[{i}].{k}");

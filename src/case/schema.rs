@@ -98,6 +98,26 @@ pub struct LoadsSpec {
     /// λ(t) scaling gravity: "constant" (default), { ramp = T } or { table = [[t, λ], ...] }.
     #[serde(default)]
     pub gravity_factor: TimeFunction,
+    /// Uniform tractions on the grid's sides.
+    #[serde(default)]
+    pub tractions: Vec<TractionSpec>,
+}
+
+/// A uniform traction on a grid side, or on the part of it inside a box.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct TractionSpec {
+    /// `left`, `right`, `bottom`, `top` (and `front`, `back` in 3D).
+    pub side: String,
+    /// Force per unit area (Pa), one component per axis.
+    pub traction: Vec<f64>,
+    /// Load only where the side lies within [min, max] (m); default the whole side.
+    #[serde(default)]
+    pub min: Option<Vec<f64>>,
+    #[serde(default)]
+    pub max: Option<Vec<f64>>,
+    #[serde(default)]
+    pub factor: TimeFunction,
 }
 
 /// How the material touching a rigid body moves with it.

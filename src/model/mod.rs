@@ -57,6 +57,16 @@ pub struct Model<const D: usize> {
     pub rigid: Vec<RigidBody<D>>,
     /// Nodes of frictional sides.
     pub friction: Vec<FrictionNode>,
+    /// Tractions on the grid's sides, as nodal loads scaled by their time functions.
+    pub tractions: Vec<SideLoad<D>>,
+}
+
+/// A traction on (part of) a grid side: the statically equivalent nodal forces of its full
+/// value, and λ(t).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SideLoad<const D: usize> {
+    pub forces: Vec<(u32, [f64; D])>,
+    pub factor: TimeFunction,
 }
 
 impl<const D: usize> Model<D> {
@@ -73,6 +83,7 @@ impl<const D: usize> Model<D> {
             nodal_forces,
             rigid: Vec::new(),
             friction: Vec::new(),
+            tractions: Vec::new(),
         }
     }
 
@@ -80,6 +91,57 @@ impl<const D: usize> Model<D> {
     pub fn gravity_at(&self, t: f64) -> [f64; D] {
         let f = self.gravity_factor.at(t);
         if f == 1.0 { self.gravity } else { self.gravity.map(|g| f * g) }
+    }
+
+    /// The prescribed nodal forces at time t: the fixed ones and each traction × λ(t) (into
+    /// `out`, all mesh nodes).
+    pub fn nodal_forces_at(&self, t: f64, out: &mut Vec<[f64; D]>) {
+        out.clone_from(&self.nodal_forces);
+        for load in &self.tractions {
+            let f = load.factor.at(t);
+            for &(node, force) in &load.forces {
+                for c in 0..D {
+                    out[node as usize][c] += f * force[c];
+                }
+            }
+        }
+    }
+
+    /// A uniform traction t (Pa) on the side `side`, where it lies within [lo, hi] (the whole
+    /// side when None), scaled by `factor`: each node of the side takes t times its tributary
+    /// measure — the part of the side within half a cell of it (the length of the edge halves
+    /// in 2D, the area of the face quarters in 3D) inside [lo, hi]. That is the consistent load
+    /// of linear edges in 2D and a statically equivalent one in 3D.
+    pub fn add_side_traction(
+        &mut self,
+        side: &str,
+        traction: [f64; D],
+        within: Option<([f64; D], [f64; D])>,
+        factor: TimeFunction,
+    ) -> Result<(), String> {
+        let s = self.mesh.side(side).ok_or_else(|| format!("the mesh has no side named `{side}`"))?;
+        let axis = (0..D).find(|&k| s.normal[k].abs() > 0.5).ok_or_else(|| format!("side `{side}` is not axis-aligned"))?;
+        let h = self.mesh.characteristic_size();
+        let (lo, hi) = self.mesh.bounds();
+        let (wlo, whi) = within.unwrap_or((lo, hi));
+        let mut forces = Vec::new();
+        for &node in &s.nodes {
+            let x = self.mesh.nodes[node as usize];
+            let mut measure = 1.0;
+            for k in (0..D).filter(|&k| k != axis) {
+                let a = (x[k] - 0.5 * h).max(lo[k]).max(wlo[k]);
+                let b = (x[k] + 0.5 * h).min(hi[k]).min(whi[k]);
+                measure *= (b - a).max(0.0);
+            }
+            if measure > 0.0 {
+                forces.push((node, traction.map(|t| t * measure)));
+            }
+        }
+        if forces.is_empty() {
+            return Err(format!("no node of side `{side}` lies within the loaded range"));
+        }
+        self.tractions.push(SideLoad { forces, factor });
+        Ok(())
     }
 
     /// The Dirichlet conditions of a step that starts at time t: the grid's sides, then the

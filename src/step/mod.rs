@@ -199,6 +199,8 @@ pub struct Stepper<const D: usize> {
     /// Frictional side nodes of the current step (see [`newton::NewtonInput::friction`]).
     friction: Vec<(crate::model::FrictionNode, [u32; 2])>,
     friction_mask: Vec<bool>,
+    /// Prescribed nodal forces of the current step (with tractions).
+    loads: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -222,6 +224,7 @@ impl<const D: usize> Stepper<D> {
             nodal_internal: Vec::new(),
             friction: Vec::new(),
             friction_mask: Vec::new(),
+            loads: Vec::new(),
         }
     }
 
@@ -312,7 +315,13 @@ impl<const D: usize> Stepper<D> {
         let cons = &self.constraints;
         // Loads are those of the end of the step.
         let gravity = model.gravity_at(t + dt);
-        p2g::p2g(mesh, particles, &self.located, gravity, cons, &model.nodal_forces, &mut self.nodal);
+        let nodal_forces = if model.tractions.is_empty() {
+            &model.nodal_forces
+        } else {
+            model.nodal_forces_at(t + dt, &mut self.loads);
+            &self.loads
+        };
+        p2g::p2g(mesh, particles, &self.located, gravity, cons, nodal_forces, &mut self.nodal);
         times.p2g = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();
