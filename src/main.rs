@@ -371,9 +371,15 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
     println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
-    for (t, spec) in b.model.tractions.iter().zip(&case.spec.loads.tractions) {
+    let touching = b.tractions_on_material();
+    for ((t, spec), on) in b.model.tractions.iter().zip(&case.spec.loads.tractions).zip(touching) {
         let total: Vec<String> = (0..D).map(|c| format!("{:.4e}", t.forces.iter().map(|(_, f)| f[c]).sum::<f64>())).collect();
-        let ramp = if t.factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", t.factor) };
+        let mut ramp = if t.factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", t.factor) };
+        if on == 0 {
+            ramp += "; warning: none of its nodes touch material at the start, so it loads nothing until material reaches them";
+        } else if on < t.forces.len() {
+            ramp += &format!("; {on} of its nodes touch material at the start (the others load nothing until it reaches them)");
+        }
         println!(
             "  traction   {} side, {} nodes, resultant ({}) {}{ramp}",
             spec.side,

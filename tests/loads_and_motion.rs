@@ -233,6 +233,12 @@ end_time = 2.0
 rel_tol = 1e-10
 "#
     );
+    // The block fills the grid, so every loaded node touches it; on a grid reaching 0.1 m above
+    // the block none does (talus check warns).
+    let built = |t: &str| build::<2>(&Case::from_str(t, Path::new("case.toml"), &[]).unwrap()).unwrap();
+    let b = built(&text);
+    assert_eq!(b.tractions_on_material(), vec![b.model.tractions[0].forces.len()]);
+    assert_eq!(built(&text.replace("max = [0.4, 0.6]\ncell_size", "max = [0.4, 0.7]\ncell_size")).tractions_on_material(), vec![0]);
     let mut sim = simulation::<2>(&text);
     let total: f64 = sim.model.tractions[0].forces.iter().map(|(_, f)| f[1]).sum();
     assert!((total + p * w).abs() < 1e-12 * p * w, "resultant {total}");

@@ -595,16 +595,28 @@ pub fn spelt<T: serde::Serialize>(v: &T) -> String {
 impl<const D: usize> Built<D> {
     /// Free unknowns of the first step: every node of the elements holding points is active.
     pub fn initial_unknowns(&self) -> usize {
-        let mesh = &self.model.mesh;
-        let mut located = crate::step::locate::Located::default();
-        if crate::step::locate::locate(mesh, &self.particles.x, &mut located).is_err() {
-            return 0;
-        }
-        let mut active = vec![false; mesh.n_nodes()];
-        for &e in &located.active {
-            mesh.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
-        }
+        let active = self.initially_active();
         crate::linalg::DofMap::new(self.unknowns_per_node(), &active, &self.model.fixed).n_free
+    }
+
+    /// The nodes of the elements holding points at the start (none if a point is off the grid).
+    fn initially_active(&self) -> Vec<bool> {
+        let mesh = &self.model.mesh;
+        let mut active = vec![false; mesh.n_nodes()];
+        let mut located = crate::step::locate::Located::default();
+        if crate::step::locate::locate(mesh, &self.particles.x, &mut located).is_ok() {
+            for &e in &located.active {
+                mesh.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
+            }
+        }
+        active
+    }
+
+    /// For each traction of the model, how many of its nodes touch material at the start (a
+    /// traction on a side the material does not reach loads nothing).
+    pub fn tractions_on_material(&self) -> Vec<usize> {
+        let active = self.initially_active();
+        self.model.tractions.iter().map(|t| t.forces.iter().filter(|(n, _)| active[*n as usize]).count()).collect()
     }
 
     /// D, or D + 1 with the mixed formulation's pressure.
