@@ -141,17 +141,14 @@ pub fn nodal_internal_forces<const D: usize>(
     let elements: Vec<usize> = (0..inp.located.active.len())
         .filter(|&ei| inp.mesh.element(inp.located.active[ei] as usize).iter().any(|&n| wanted[n as usize]))
         .collect();
-    let blocks: Vec<Vec<f64>> = elements
-        .par_iter()
-        .map(|&ei| {
-            let mut r = vec![0.0; nd];
-            let local = Local { ndof: nd, r: &mut r, k: &mut [] };
-            // The converged iterate was assembled from these numbers: it does not invert.
-            element(inp, ei, du, pi, false, local).expect("a converged iterate does not invert an element");
-            r
-        })
-        .collect();
-    for (&ei, r) in elements.iter().zip(&blocks) {
+    // One buffer of element vectors, filled in parallel.
+    let mut blocks = vec![0.0; elements.len() * nd];
+    blocks.par_chunks_mut(nd).zip(elements.par_iter()).for_each(|(r, &ei)| {
+        let local = Local { ndof: nd, r, k: &mut [] };
+        // The iterates reaching here were assembled from these numbers: none inverts.
+        element(inp, ei, du, pi, false, local).expect("an assembled iterate does not invert an element");
+    });
+    for (&ei, r) in elements.iter().zip(blocks.chunks(nd)) {
         for (a, &n) in inp.mesh.element(inp.located.active[ei] as usize).iter().enumerate() {
             for c in 0..D {
                 out[n as usize][c] += r[a * ndn + c];
