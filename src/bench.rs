@@ -14,7 +14,7 @@
 
 use crate::grid::{Diagonal, ElementKind, StructuredGrid};
 use crate::linalg::LinearSolverKind;
-use crate::material::{DruckerPrager, Law, Material, NeoHookean};
+use crate::material::{DruckerPrager, Law, Material, MohrCoulomb, NeoHookean};
 use crate::model::{Model, SideCondition};
 use crate::particles::Particles;
 use crate::particles::generate::{BodyShape, seed_points};
@@ -100,6 +100,9 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
     let mesh = StructuredGrid { origin: [0.0; D], cell: [h; D], cells: [n; D], kind, diagonal: Diagonal::Right }.build();
     let material = match law {
         "neo_hookean" => Material { name: "elastic".into(), density: 2000.0, law: Law::NeoHookean(NeoHookean::from_youngs(5e6, 0.3)) },
+        "mohr_coulomb" => {
+            Material { name: "sand".into(), density: 2200.0, law: Law::MohrCoulomb(MohrCoulomb::new(5e6, 0.29, 0.633f64.atan(), 0.0, 0.0)) }
+        }
         _ => Material {
             name: "sand".into(),
             density: 2200.0,
@@ -161,6 +164,7 @@ pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
     use std::time::Instant;
     let nh = Law::NeoHookean(NeoHookean::from_youngs(200e3, 0.29));
     let dp = Law::DruckerPrager(DruckerPrager::new(200e3, 0.29, 0.633f64.atan(), 0.0, 0.0));
+    let mc = Law::MohrCoulomb(MohrCoulomb::new(200e3, 0.29, 0.633f64.atan(), 0.0, 0.0));
     let b = |f: [[f64; 2]; 2]| push(&embed(&f), &Mat3::identity());
     let cases: Vec<(&str, &str, &Law, Mat3, Option<f64>)> = vec![
         ("neo_hookean", "elastic", &nh, b([[0.99, 0.05], [0.0, 0.97]]), None),
@@ -168,6 +172,10 @@ pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
         ("drucker_prager", "plastic", &dp, b([[0.99, 0.15], [0.02, 0.97]]), None),
         ("drucker_prager", "apex", &dp, b([[1.02, 0.05], [0.0, 1.01]]), None),
         ("drucker_prager", "mixed plastic", &dp, b([[0.99, 0.15], [0.02, 0.97]]), Some(-2e3)),
+        ("mohr_coulomb", "elastic", &mc, b([[0.99, 0.001], [0.0, 0.98]]), None),
+        ("mohr_coulomb", "plastic", &mc, b([[0.99, 0.15], [0.02, 0.97]]), None),
+        ("mohr_coulomb", "apex", &mc, b([[1.02, 0.05], [0.0, 1.01]]), None),
+        ("mohr_coulomb", "mixed plastic", &mc, b([[0.99, 0.15], [0.02, 0.97]]), Some(-2e3)),
     ];
     let hist = History::virgin();
     let n = 200_000;
@@ -260,7 +268,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
     }
     for &dt in dts {
         for &n in sizes {
-            for law in ["neo_hookean", "drucker_prager"] {
+            for law in ["neo_hookean", "drucker_prager", "mohr_coulomb"] {
                 for &s in &solvers {
                     let r = if dim == 2 { measure::<2>(n, law, s, steps, dt)? } else { measure::<3>(n, law, s, steps, dt)? };
                     println!(

@@ -7,7 +7,7 @@ use super::{Case, CaseError, footprint};
 use crate::grid::element::quadrature::{HEX_COUNTS, TRIANGLE_COUNTS};
 use crate::grid::{ElementKind, Family, StructuredGrid};
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
-use crate::material::{Law, Material, NeoHookean};
+use crate::material::{Law, Material, MohrCoulomb, NeoHookean};
 use crate::math::dim::{AXES, side_names};
 use crate::measure::column::ColumnGeometry;
 use crate::model::Model;
@@ -214,51 +214,56 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         let key = |k: &str| format!("materials.{name}.{k}");
         let (density, youngs, poisson) = match m {
             MaterialSpec::NeoHookean { density, youngs_modulus, poisson_ratio } => (*density, *youngs_modulus, *poisson_ratio),
-            MaterialSpec::DruckerPrager { density, youngs_modulus, poisson_ratio, .. } => (*density, *youngs_modulus, *poisson_ratio),
+            MaterialSpec::DruckerPrager { density, youngs_modulus, poisson_ratio, .. }
+            | MaterialSpec::MohrCoulomb { density, youngs_modulus, poisson_ratio, .. } => (*density, *youngs_modulus, *poisson_ratio),
         };
         c.positive(&key("density"), density)?;
         c.positive(&key("youngs_modulus"), youngs)?;
         c.require(poisson.is_finite() && poisson > -1.0 && poisson < 0.5, &key("poisson_ratio"), poisson, "must lie in (-1, 0.5)")?;
+        // φ from friction_angle or friction_coefficient; ψ ∈ [0, φ]; a positive c without φ.
+        let strength = |friction_angle: &Option<f64>, friction_coefficient: &Option<f64>, dilatancy: f64, cohesion: f64| {
+            let phi = match (friction_angle, friction_coefficient) {
+                (Some(a), None) => {
+                    c.require(a.is_finite() && *a >= 0.0 && *a < 90.0, &key("friction_angle"), a, "must lie in [0, 90) degrees")?;
+                    a.to_radians()
+                }
+                (None, Some(mu)) => {
+                    c.require(mu.is_finite() && *mu >= 0.0, &key("friction_coefficient"), mu, "must be ≥ 0 (it is tan φ)")?;
+                    mu.atan()
+                }
+                (Some(a), Some(_)) => {
+                    return Err(c.err(key("friction_angle"), a, "give either friction_angle or friction_coefficient, not both"));
+                }
+                (None, None) => {
+                    return Err(c.err(
+                        key("friction_angle"),
+                        "missing",
+                        format!("a {} material needs friction_angle (degrees) or friction_coefficient (tan φ)", m.model_name()),
+                    ));
+                }
+            };
+            c.require(
+                dilatancy.is_finite() && dilatancy >= 0.0 && dilatancy.to_radians() <= phi + 1e-12,
+                &key("dilatancy_angle"),
+                dilatancy,
+                "must lie in [0, friction angle] degrees",
+            )?;
+            c.require(cohesion.is_finite() && cohesion >= 0.0, &key("cohesion"), cohesion, "must be ≥ 0")?;
+            c.require(phi > 0.0 || cohesion > 0.0, &key("cohesion"), cohesion, "a material with no friction needs a positive cohesion")?;
+            Ok((phi, dilatancy.to_radians()))
+        };
         let law = match m {
             MaterialSpec::NeoHookean { .. } => Law::NeoHookean(NeoHookean::from_youngs(youngs, poisson)),
             MaterialSpec::DruckerPrager { friction_angle, friction_coefficient, dilatancy_angle, cohesion, hardening_modulus, .. } => {
-                let phi = match (friction_angle, friction_coefficient) {
-                    (Some(a), None) => {
-                        c.require(a.is_finite() && *a >= 0.0 && *a < 90.0, &key("friction_angle"), a, "must lie in [0, 90) degrees")?;
-                        a.to_radians()
-                    }
-                    (None, Some(mu)) => {
-                        c.require(mu.is_finite() && *mu >= 0.0, &key("friction_coefficient"), mu, "must be ≥ 0 (it is tan φ)")?;
-                        mu.atan()
-                    }
-                    (Some(a), Some(_)) => {
-                        return Err(c.err(key("friction_angle"), a, "give either friction_angle or friction_coefficient, not both"));
-                    }
-                    (None, None) => {
-                        return Err(c.err(
-                            key("friction_angle"),
-                            "missing",
-                            "a drucker_prager material needs friction_angle (degrees) or friction_coefficient (tan φ)",
-                        ));
-                    }
-                };
-                c.require(
-                    dilatancy_angle.is_finite() && *dilatancy_angle >= 0.0 && dilatancy_angle.to_radians() <= phi + 1e-12,
-                    &key("dilatancy_angle"),
-                    dilatancy_angle,
-                    "must lie in [0, friction angle] degrees",
-                )?;
-                c.require(cohesion.is_finite() && *cohesion >= 0.0, &key("cohesion"), cohesion, "must be ≥ 0")?;
+                let (phi, psi) = strength(friction_angle, friction_coefficient, *dilatancy_angle, *cohesion)?;
                 c.require(hardening_modulus.is_finite(), &key("hardening_modulus"), hardening_modulus, "must be finite")?;
-                c.require(
-                    phi > 0.0 || *cohesion > 0.0,
-                    &key("cohesion"),
-                    cohesion,
-                    "a material with no friction needs a positive cohesion",
-                )?;
-                let mut dp = DruckerPrager::new(youngs, poisson, phi, dilatancy_angle.to_radians(), *cohesion);
+                let mut dp = DruckerPrager::new(youngs, poisson, phi, psi, *cohesion);
                 dp.hardening = LinearHardening { kappa0: *cohesion, modulus: *hardening_modulus };
                 Law::DruckerPrager(dp)
+            }
+            MaterialSpec::MohrCoulomb { friction_angle, friction_coefficient, dilatancy_angle, cohesion, .. } => {
+                let (phi, psi) = strength(friction_angle, friction_coefficient, *dilatancy_angle, *cohesion)?;
+                Law::MohrCoulomb(MohrCoulomb::new(youngs, poisson, phi, psi, *cohesion))
             }
         };
         materials.push(Material { name: name.clone(), density, law });

@@ -239,6 +239,35 @@ pub enum MaterialSpec {
         #[serde(default)]
         hardening_modulus: f64,
     },
+    /// Mohr-Coulomb with Hencky elasticity, perfectly plastic.
+    MohrCoulomb {
+        density: f64,
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+        /// Internal friction angle φ (degrees). Exactly one of this and `friction_coefficient`.
+        #[serde(default)]
+        friction_angle: Option<f64>,
+        /// tan φ.
+        #[serde(default)]
+        friction_coefficient: Option<f64>,
+        /// Dilatancy angle ψ (degrees), 0: plastically incompressible.
+        #[serde(default)]
+        dilatancy_angle: f64,
+        /// Cohesion c (Pa): the shear strength on a plane without normal stress.
+        #[serde(default)]
+        cohesion: f64,
+    },
+}
+
+impl MaterialSpec {
+    /// The `model` key's value.
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            MaterialSpec::NeoHookean { .. } => "neo_hookean",
+            MaterialSpec::DruckerPrager { .. } => "drucker_prager",
+            MaterialSpec::MohrCoulomb { .. } => "mohr_coulomb",
+        }
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -16,10 +16,14 @@
 //!   nodal pressure π_h, passed in as `pressure`, and then τ = s(π_h) + π_h I.
 
 pub mod drucker_prager;
+pub mod hencky;
+pub mod mohr_coulomb;
 pub mod neo_hookean;
+pub mod transmitted;
 
 use crate::math::tensor::{Mat3, ScalarTangent, Tangent};
 pub use drucker_prager::DruckerPrager;
+pub use mohr_coulomb::MohrCoulomb;
 pub use neo_hookean::NeoHookean;
 
 /// History carried by a material point between steps.
@@ -46,6 +50,8 @@ pub enum Regime {
     Plastic = 1,
     /// Returned to the apex: no deviatoric stress, mean stress cut to the apex.
     Apex = 2,
+    /// Returned to an edge of the Mohr-Coulomb hexagon (two principal stresses equal).
+    Edge = 3,
 }
 
 /// Result of a stress update at a trial state. The history it implies is formed by
@@ -104,6 +110,7 @@ pub trait ConstitutiveLaw {
 pub enum Law {
     NeoHookean(NeoHookean),
     DruckerPrager(DruckerPrager),
+    MohrCoulomb(MohrCoulomb),
 }
 
 impl Law {
@@ -111,6 +118,7 @@ impl Law {
         match self {
             Law::NeoHookean(_) => "neo_hookean",
             Law::DruckerPrager(_) => "drucker_prager",
+            Law::MohrCoulomb(_) => "mohr_coulomb",
         }
     }
 }
@@ -122,6 +130,7 @@ impl Law {
         match self {
             Law::NeoHookean(l) => l.left_cauchy_green_for(tau),
             Law::DruckerPrager(l) => l.elastic.left_cauchy_green_for(tau),
+            Law::MohrCoulomb(l) => l.elastic.left_cauchy_green_for(tau),
         }
     }
 
@@ -144,6 +153,7 @@ macro_rules! dispatch {
         match $self {
             Law::NeoHookean($law) => $e,
             Law::DruckerPrager($law) => $e,
+            Law::MohrCoulomb($law) => $e,
         }
     };
 }

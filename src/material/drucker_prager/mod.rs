@@ -26,6 +26,7 @@ pub use yield_criterion::{DruckerPragerYield, cone_coefficient};
 
 use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
 use crate::material::neo_hookean::ElasticTrialDerivative;
+use crate::material::transmitted::transmitted_pressure;
 use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, eye};
 
 /// Drucker-Prager elastoplastic law.
@@ -61,31 +62,10 @@ impl DruckerPrager {
     }
 
     /// Mixed formulation: the mean stress a point transmits (and yields with) given the nodal
-    /// pressure π_h, with its derivatives (∂/∂θ_tr, ∂/∂π_h):
-    ///
-    /// ```text
-    ///   π_t = min(π_cut, π_h + max(K θ_tr − π_cut, 0))
-    /// ```
-    ///
-    /// For a consistent state (K θ ≈ π_h ≤ π_cut) this is π_h. A point whose own volume has
-    /// opened beyond the tension cut-off has its transmitted pressure relieved by that opening,
-    /// down to the cut: otherwise it could go on opening under the compressive pressure
-    /// interpolated from denser neighbours, doing work π_h dθ that no energy accounts for —
-    /// the source of the spurious energy seen at the thin toe of a collapsing column on a
-    /// no-slip base. Continuous (piecewise linear), so Newton keeps converging.
+    /// pressure π_h, with its derivatives (∂/∂θ_tr, ∂/∂π_h): see [`crate::material::transmitted`].
     pub fn transmitted(&self, be_trial: &Mat3, history: &History, pi_h: f64) -> (f64, f64, f64) {
-        let cut = self.tension_cut(history);
-        let k = self.elastic.bulk;
         let theta = crate::math::tensor::volumetric_split(be_trial).0;
-        let opening = k * theta - cut;
-        let relieved = pi_h + opening.max(0.0);
-        if relieved >= cut {
-            (cut, 0.0, 0.0)
-        } else if opening > 0.0 {
-            (relieved, k, 1.0)
-        } else {
-            (pi_h, 0.0, 1.0)
-        }
+        transmitted_pressure(self.tension_cut(history), self.elastic.bulk, theta, pi_h)
     }
 
     fn response(&self, st: &ReturnState) -> Response {

@@ -65,6 +65,7 @@ proptest! {
                     prop_assert!(f.abs() <= 1e-10 * scale, "apex not on the surface: f = {f}");
                 }
             }
+            Regime::Edge => prop_assert!(false, "a cone has no edges"),
         }
     }
 
