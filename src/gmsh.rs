@@ -202,3 +202,55 @@ $Elements\n2 3 1 3\n2 1 2 2\n1 1 2 3\n2 1 3 4\n2 2 3 1\n3 2 10 20 3\n$EndElement
         assert!(parse(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", 2).is_err());
     }
 }
+
+/// A Gmsh `.msh` 4.1 ASCII file of one physical group `name` (tag 1) of dimension `dim`: the
+/// nodes by id and the elements by kind and node ids (the importers' way of handing a body mesh
+/// to a case).
+pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, elements: &[(CellKind, Vec<usize>)]) -> String {
+    use std::fmt::Write;
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for x in nodes.values() {
+        for k in 0..3 {
+            lo[k] = lo[k].min(x[k]);
+            hi[k] = hi[k].max(x[k]);
+        }
+    }
+    let mut s = String::new();
+    let _ = writeln!(s, "$MeshFormat\n4.1 0 8\n$EndMeshFormat");
+    let _ = writeln!(s, "$PhysicalNames\n1\n{dim} 1 \"{name}\"\n$EndPhysicalNames");
+    let counts = if dim == 2 { "0 0 1 0" } else { "0 0 0 1" };
+    let _ = writeln!(s, "$Entities\n{counts}\n1 {} {} {} {} {} {} 1 1 0\n$EndEntities", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    let (first, last) = (nodes.keys().next().copied().unwrap_or(0), nodes.keys().last().copied().unwrap_or(0));
+    let _ = writeln!(s, "$Nodes\n1 {} {first} {last}\n{dim} 1 0 {}", nodes.len(), nodes.len());
+    for id in nodes.keys() {
+        let _ = writeln!(s, "{id}");
+    }
+    for x in nodes.values() {
+        let _ = writeln!(s, "{:?} {:?} {:?}", x[0], x[1], x[2]);
+    }
+    let _ = writeln!(s, "$EndNodes");
+    let kinds: Vec<CellKind> = [CellKind::Triangle, CellKind::Quad, CellKind::Tetrahedron, CellKind::Hexahedron]
+        .into_iter()
+        .filter(|k| elements.iter().any(|(e, _)| e == k))
+        .collect();
+    let _ = writeln!(s, "$Elements\n{} {} 1 {}", kinds.len(), elements.len(), elements.len());
+    let mut id = 0;
+    for kind in kinds {
+        let of_kind: Vec<&Vec<usize>> = elements.iter().filter(|(k, _)| *k == kind).map(|(_, n)| n).collect();
+        let gmsh_type = match kind {
+            CellKind::Triangle => 2,
+            CellKind::Quad => 3,
+            CellKind::Tetrahedron => 4,
+            CellKind::Hexahedron => 5,
+        };
+        let _ = writeln!(s, "{dim} 1 {gmsh_type} {}", of_kind.len());
+        for n in of_kind {
+            id += 1;
+            let list: Vec<String> = n.iter().map(|v| v.to_string()).collect();
+            let _ = writeln!(s, "{id} {}", list.join(" "));
+        }
+    }
+    let _ = writeln!(s, "$EndElements");
+    s
+}

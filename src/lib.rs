@@ -13,6 +13,7 @@ pub mod formulation;
 pub mod gmsh;
 pub mod gravity_stage;
 pub mod grid;
+pub mod kratos;
 pub mod linalg;
 pub mod material;
 pub mod math;

@@ -19,11 +19,11 @@ use talus::step::{StepError, StepReport};
 Material points carry mass, volume, velocity, deformation and stress; every step maps them to a \
 background mesh, solves the linearised momentum balance with Newton-Raphson and a Newmark/Bossak \
 scheme, and maps back. Two formulations: irreducible (displacement) and mixed displacement-pressure \
-with polynomial pressure projection. Laws: Neo-Hookean, Drucker-Prager at finite strain. Plane \
+with polynomial pressure projection. Laws: Neo-Hookean, Drucker-Prager and Mohr-Coulomb at finite strain. Plane \
 strain (triangles, quadrilaterals) or 3D (tetrahedra, hexahedra): a case is 3D when grid.min has \
 three components.\n\n\
 Cases are TOML files; every key is documented in docs/case-reference.md.\n\n\
-Examples:\n  talus run cases/column_collapse_quick.toml\n  talus run cases/column_collapse.toml --set solver.formulation=mixed --out out/mixed\n  talus run cases/column_collapse_3d_quick.toml\n  talus check cases/cantilever.toml --set grid.cell_size=0.05\n  talus plot out/column_collapse_quick\n  talus compare out/column_collapse out/mixed --out out/compare\n  talus bench\n  talus bench --dim 3 --sizes 11,23 --solvers auto"
+Examples:\n  talus run cases/column_collapse_quick.toml\n  talus run cases/column_collapse.toml --set solver.formulation=mixed --out out/mixed\n  talus run cases/column_collapse_3d_quick.toml\n  talus check cases/cantilever.toml --set grid.cell_size=0.05\n  talus plot out/column_collapse_quick\n  talus compare out/column_collapse out/mixed --out out/compare\n  talus import kratos kratos_case/ProjectParameters.json --out imported\n  talus bench\n  talus bench --dim 3 --sizes 11,23 --solvers auto"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -97,6 +97,11 @@ enum Command {
         #[arg(long)]
         laws: bool,
     },
+    /// Translate another code's case into a talus case (and its meshes).
+    Import {
+        #[command(subcommand)]
+        from: ImportFrom,
+    },
     /// Time the phases of a Newton iteration on ~20k and ~80k unknowns (2D), or on cubes (--dim 3).
     Bench {
         /// Spatial dimension: 2 (T3 squares) or 3 (H8 cubes; try --sizes 11,23,50 for 10k, 100k, 1M points).
@@ -117,6 +122,20 @@ enum Command {
         /// Time steps to time (s).
         #[arg(long, value_delimiter = ',', default_value = "1e-5,2e-3", value_parser = positive, allow_hyphen_values = true)]
         dt: Vec<f64>,
+    },
+}
+
+#[derive(Subcommand)]
+enum ImportFrom {
+    /// A Kratos MPM case: its ProjectParameters.json, with the grid and body .mdpa files and the
+    /// materials JSON it names. Writes case.toml and one .msh per body into --out; prints what
+    /// translated only approximately.
+    Kratos {
+        /// The case's ProjectParameters.json.
+        project: PathBuf,
+        /// Folder for the talus case (created; refused when it holds a case.toml).
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 
@@ -326,6 +345,20 @@ fn real_main() -> anyhow::Result<()> {
             for f in talus::plot::report::compare(&dirs, &out, &opts).map_err(anyhow::Error::msg)? {
                 eprintln!("wrote {}", f.display());
             }
+        }
+        Command::Import { from: ImportFrom::Kratos { project, out } } => {
+            let imported = talus::kratos::translate(&project).map_err(anyhow::Error::msg)?;
+            let case = talus::kratos::write(&imported, &out).map_err(anyhow::Error::msg)?;
+            for n in &imported.notes {
+                println!("note: {n}");
+            }
+            println!(
+                "wrote {} ({} body mesh{}); run it with: talus run {}",
+                case.display(),
+                imported.meshes.len(),
+                if imported.meshes.len() == 1 { "" } else { "es" },
+                case.display()
+            );
         }
         Command::Bench { dim, sizes, steps, iterative, dt, solvers } => {
             let kinds = solvers

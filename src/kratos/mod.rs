@@ -1,0 +1,401 @@
+//! `talus import kratos`: a Kratos MPM case (ProjectParameters.json, its grid and body `.mdpa`
+//! files and its materials JSON) translated into a talus case file and Gmsh meshes of its bodies.
+//!
+//! What translates:
+//! - the background grid, when it is a uniform lattice talus can build ([`grid`]);
+//! - each material's model part as a `shape = "mesh"` body (its elements written as a `.msh`),
+//!   with Kratos' `MATERIAL_POINTS_PER_ELEMENT` as the points per element;
+//! - the laws: `HenckyMCPlastic…` (and their `UP` twins) → `mohr_coulomb` (friction and
+//!   dilatancy angles from radians), linear-elastic and Neo-Hookean laws → `neo_hookean`;
+//! - `assign_vector_variable_process` on DISPLACEMENT of grid sub model parts that are whole sides
+//!   of the grid: all components fixed → `fixed`, the normal one → `slip`;
+//!   `apply_mpm_slip_boundary_process` → `slip`;
+//! - gravity (`assign_gravity_to_material_point_process`), the time step and end time, the scheme
+//!   (newmark, bossak, quasi-static), `pressure_dofs` → the mixed formulation, Newton's iteration
+//!   cap and relative residual tolerance.
+//!
+//! Anything else is refused with the file and key that hold it; what translates only
+//! approximately (an explicit Kratos solver run by talus' implicit one, a linear-elastic law as
+//! Neo-Hookean) is listed in the notes the command prints and writes at the top of the case.
+
+pub mod grid;
+pub mod mdpa;
+
+use crate::gmsh::CellKind;
+use crate::grid::Diagonal;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// The files of an imported case, not yet written.
+#[derive(Clone, Debug)]
+pub struct Imported {
+    /// The case file's text.
+    pub case: String,
+    /// Body meshes: file name (beside the case) and contents.
+    pub meshes: Vec<(String, String)>,
+    /// What was translated approximately, or left out.
+    pub notes: Vec<String>,
+}
+
+/// Read and translate the Kratos case whose ProjectParameters.json is `project`.
+pub fn translate(project: &Path) -> Result<Imported, String> {
+    let dir = project.parent().unwrap_or(Path::new("."));
+    let pp_name = project.display().to_string();
+    let pp: Value = read_json(project)?;
+    let key_err = |key: &str, msg: &str| format!("{pp_name}: {key}: {msg}");
+    let get = |path: &str| -> Option<&Value> { path.split('.').try_fold(&pp, |v, k| v.get(k)) };
+    let need_str = |path: &str| get(path).and_then(Value::as_str).ok_or_else(|| key_err(path, "missing (a string)"));
+    let need_f64 = |path: &str| get(path).and_then(Value::as_f64).ok_or_else(|| key_err(path, "missing (a number)"));
+    let mut notes = Vec::new();
+
+    let dim = get("solver_settings.domain_size").and_then(Value::as_u64).unwrap_or(2) as usize;
+    if dim != 2 && dim != 3 {
+        return Err(key_err("solver_settings.domain_size", &format!("{dim}: talus runs 2 (plane strain) or 3")));
+    }
+    if get("problem_data.start_time").and_then(Value::as_f64).unwrap_or(0.0) != 0.0 {
+        return Err(key_err("problem_data.start_time", "talus runs start at t = 0"));
+    }
+    let end_time = need_f64("problem_data.end_time")?;
+    let dt = need_f64("solver_settings.time_stepping.time_step")?;
+    let title = get("problem_data.problem_name").and_then(Value::as_str).unwrap_or("kratos case").to_string();
+
+    // Time integration.
+    let explicit = get("solver_settings.time_integration_method").and_then(Value::as_str) == Some("explicit");
+    let solver_type = get("solver_settings.solver_type").and_then(Value::as_str).unwrap_or("Dynamic");
+    let scheme = match (solver_type, get("solver_settings.scheme_type").and_then(Value::as_str).unwrap_or("newmark")) {
+        ("Quasi-static" | "Static" | "quasi_static" | "static", _) => "quasi_static",
+        (_, "newmark") => "newmark",
+        (_, "bossak") => "bossak",
+        (_, "central_difference") if explicit => "newmark",
+        (_, other) => {
+            return Err(key_err("solver_settings.scheme_type", &format!("\"{other}\": talus has newmark, bossak and quasi-static")));
+        }
+    };
+    if explicit {
+        notes.push(format!(
+            "solver_settings.time_integration_method = \"explicit\": talus is implicit; the case runs with its Newmark scheme at the same Δt = {dt} s (which it does not need: a larger Δt is stable)"
+        ));
+    }
+    let mixed = get("solver_settings.pressure_dofs").and_then(Value::as_bool).unwrap_or(false);
+
+    // The background grid.
+    let grid_file = mdpa_path(dir, need_str("solver_settings.grid_model_import_settings.input_filename")?);
+    let grid_mdpa = mdpa::read(&grid_file)?;
+    let lattice = grid::lattice(&grid_mdpa, dim).map_err(|m| {
+        format!(
+            "{}: {m} (talus builds structured background grids only; key solver_settings.grid_model_import_settings of {pp_name})",
+            grid_file.display()
+        )
+    })?;
+
+    // Boundary conditions on the grid's sides.
+    let sides = side_names(dim);
+    let mut condition: BTreeMap<&str, &str> = sides.iter().map(|s| (*s, "free")).collect();
+    let processes = |list: &str| get(&format!("processes.{list}")).and_then(Value::as_array).cloned().unwrap_or_default();
+    for (i, p) in processes("constraints_process_list").iter().enumerate() {
+        let key = format!("processes.constraints_process_list[{i}]");
+        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("");
+        let params = p.get("Parameters").cloned().unwrap_or(Value::Null);
+        let part = params.get("model_part_name").and_then(Value::as_str).unwrap_or("");
+        let local = part.rsplit_once('.').map_or(part, |(_, l)| l);
+        let nodes = &grid_mdpa
+            .sub_model_parts
+            .get(local)
+            .ok_or_else(|| {
+                key_err(
+                    &format!("{key}.Parameters.model_part_name"),
+                    &format!("\"{part}\" is no sub model part of {}", grid_file.display()),
+                )
+            })?
+            .nodes;
+        let (side, normal) = whole_side(&grid_mdpa, &lattice, nodes).ok_or_else(|| {
+            key_err(
+                &format!("{key}.Parameters.model_part_name"),
+                &format!("\"{part}\" is not one whole side of the grid (talus constrains whole sides)"),
+            )
+        })?;
+        let cond = match module {
+            "assign_vector_variable_process" => {
+                let var = params.get("variable_name").and_then(Value::as_str).unwrap_or("");
+                if var != "DISPLACEMENT" {
+                    return Err(key_err(
+                        &format!("{key}.Parameters.variable_name"),
+                        &format!("\"{var}\": talus imports DISPLACEMENT constraints"),
+                    ));
+                }
+                let constrained: Vec<bool> = params
+                    .get("constrained")
+                    .and_then(Value::as_array)
+                    .map(|a| a.iter().map(|v| v.as_bool().unwrap_or(false)).collect())
+                    .unwrap_or_default();
+                let values = params.get("value").and_then(Value::as_array).cloned().unwrap_or_default();
+                for (c, v) in values.iter().enumerate().take(dim) {
+                    if constrained.get(c) == Some(&true) && v.as_f64().is_some_and(|x| x != 0.0) {
+                        return Err(key_err(
+                            &format!("{key}.Parameters.value"),
+                            "a non-zero prescribed displacement (talus moves rigid bodies instead)",
+                        ));
+                    }
+                }
+                let fixed: Vec<bool> = (0..dim).map(|c| constrained.get(c) == Some(&true)).collect();
+                if fixed.iter().all(|&f| f) {
+                    "fixed"
+                } else if fixed.iter().enumerate().all(|(c, &f)| f == (c == normal)) {
+                    "slip"
+                } else {
+                    return Err(key_err(
+                        &format!("{key}.Parameters.constrained"),
+                        &format!("{constrained:?} on side {side}: talus fixes all components or the normal one"),
+                    ));
+                }
+            }
+            "apply_mpm_slip_boundary_process" => "slip",
+            other => return Err(key_err(&format!("{key}.python_module"), &format!("\"{other}\" is not a constraint talus imports"))),
+        };
+        let interval = params.get("interval").and_then(Value::as_array);
+        if interval.is_some_and(|a| a.first().and_then(Value::as_f64) != Some(0.0) || a.get(1).and_then(Value::as_str) != Some("End")) {
+            return Err(key_err(&format!("{key}.Parameters.interval"), "talus conditions hold for the whole run ([0.0, \"End\"])"));
+        }
+        condition.insert(side, cond);
+    }
+    for (i, p) in processes("loads_process_list").iter().enumerate() {
+        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("?");
+        return Err(key_err(
+            &format!("processes.loads_process_list[{i}].python_module"),
+            &format!("\"{module}\": loads are not imported yet"),
+        ));
+    }
+    let mut gravity = vec![0.0; dim];
+    for (i, p) in processes("gravity").iter().enumerate() {
+        let key = format!("processes.gravity[{i}]");
+        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("?");
+        if module != "assign_gravity_to_material_point_process" {
+            return Err(key_err(&format!("{key}.python_module"), &format!("\"{module}\" is not a gravity process talus imports")));
+        }
+        let params = p.get("Parameters").cloned().unwrap_or(Value::Null);
+        let modulus =
+            params.get("modulus").and_then(Value::as_f64).ok_or_else(|| key_err(&format!("{key}.Parameters.modulus"), "missing"))?;
+        let direction: Vec<f64> =
+            params.get("direction").and_then(Value::as_array).map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+        let norm = direction.iter().map(|d| d * d).sum::<f64>().sqrt();
+        if direction.len() < dim || norm == 0.0 {
+            return Err(key_err(&format!("{key}.Parameters.direction"), "needs a non-zero direction"));
+        }
+        for k in 0..dim {
+            gravity[k] += modulus * direction[k] / norm;
+        }
+    }
+
+    // Materials and the bodies that carry them.
+    let mat_file = dir.join(need_str("solver_settings.material_import_settings.materials_filename")?);
+    let mat_name = mat_file.display().to_string();
+    let mats: Value = read_json(&mat_file)?;
+    let body_file = mdpa_path(dir, need_str("solver_settings.model_import_settings.input_filename")?);
+    let body_mdpa = mdpa::read(&body_file)?;
+    let props = mats.get("properties").and_then(Value::as_array).ok_or_else(|| format!("{mat_name}: properties: missing (a list)"))?;
+    let mut materials = String::new();
+    let mut bodies = String::new();
+    let mut meshes = Vec::new();
+    for (i, prop) in props.iter().enumerate() {
+        let key = |k: &str| format!("properties[{i}].{k}");
+        let merr = |k: &str, msg: String| format!("{mat_name}: {}: {msg}", key(k));
+        let part = prop.get("model_part_name").and_then(Value::as_str).ok_or_else(|| merr("model_part_name", "missing".into()))?;
+        let local = part.rsplit_once('.').map_or(part, |(_, l)| l).to_string();
+        let law = prop
+            .pointer("/Material/constitutive_law/name")
+            .and_then(Value::as_str)
+            .ok_or_else(|| merr("Material.constitutive_law.name", "missing".into()))?;
+        let vars =
+            prop.pointer("/Material/Variables").and_then(Value::as_object).ok_or_else(|| merr("Material.Variables", "missing".into()))?;
+        let var = |name: &str| vars.get(name).and_then(Value::as_f64);
+        let need = |name: &str| var(name).ok_or_else(|| merr(&format!("Material.Variables.{name}"), "missing".into()));
+        let (model, known): (&str, &[&str]) = if law.starts_with("HenckyMCPlastic") && !law.contains("Axisym") {
+            if law.contains("UP") && !mixed {
+                notes.push(format!(
+                    "{}: {law} is Kratos' u-p law; with pressure_dofs false the case runs irreducible",
+                    key("Material.constitutive_law.name")
+                ));
+            }
+            ("mohr_coulomb", &["COHESION", "INTERNAL_FRICTION_ANGLE", "INTERNAL_DILATANCY_ANGLE"])
+        } else if law.starts_with("LinearElastic") && !law.contains("Axisym")
+            || law.starts_with("HyperElasticNeoHookean")
+            || law.starts_with("HyperElastic") && law.contains("NeoHookean")
+        {
+            if law.starts_with("LinearElastic") {
+                notes.push(format!(
+                    "{}: {law} runs as talus' Neo-Hookean law (the same small-strain response)",
+                    key("Material.constitutive_law.name")
+                ));
+            }
+            ("neo_hookean", &[])
+        } else {
+            return Err(merr(
+                "Material.constitutive_law.name",
+                format!(
+                    "\"{law}\" has no talus counterpart (it imports HenckyMCPlastic… as mohr_coulomb, linear-elastic and Neo-Hookean laws)"
+                ),
+            ));
+        };
+        for name in vars.keys() {
+            let common = ["DENSITY", "YOUNG_MODULUS", "POISSON_RATIO", "MATERIAL_POINTS_PER_ELEMENT", "THICKNESS"];
+            if !common.contains(&name.as_str()) && !known.contains(&name.as_str()) {
+                return Err(merr(&format!("Material.Variables.{name}"), format!("talus' {model} has no such parameter")));
+            }
+        }
+        if var("THICKNESS").is_some_and(|t| t != 1.0) {
+            notes.push(format!("{}: talus reports plane-strain quantities per metre of thickness", key("Material.Variables.THICKNESS")));
+        }
+        let name = toml_key(&local);
+        let _ = writeln!(materials, "\n[materials.{name}]\nmodel = \"{model}\"");
+        let _ = writeln!(
+            materials,
+            "density = {:?}\nyoungs_modulus = {:?}\npoisson_ratio = {:?}",
+            need("DENSITY")?,
+            need("YOUNG_MODULUS")?,
+            need("POISSON_RATIO")?
+        );
+        if model == "mohr_coulomb" {
+            let phi = need("INTERNAL_FRICTION_ANGLE")?;
+            let psi = var("INTERNAL_DILATANCY_ANGLE").unwrap_or(0.0);
+            let _ = writeln!(materials, "friction_angle = {:?}      # {phi} rad", phi.to_degrees());
+            let _ = writeln!(materials, "dilatancy_angle = {:?}", psi.to_degrees());
+            let _ = writeln!(materials, "cohesion = {:?}", var("COHESION").unwrap_or(0.0));
+        }
+        // The body: the part's elements as a Gmsh mesh.
+        let smp = body_mdpa
+            .sub_model_parts
+            .get(&local)
+            .ok_or_else(|| merr("model_part_name", format!("\"{part}\": {} has no sub model part {local}", body_file.display())))?;
+        let mut cells = Vec::new();
+        let mut used = BTreeMap::new();
+        for id in &smp.elements {
+            let e = body_mdpa.elements.get(id).ok_or_else(|| {
+                format!("{}: sub model part {local} names element {id}, which the file does not hold", body_file.display())
+            })?;
+            let kind = match (&e.kind[e.kind.len().saturating_sub(4)..], dim) {
+                ("2D3N", 2) => CellKind::Triangle,
+                ("2D4N", 2) => CellKind::Quad,
+                ("3D4N", 3) => CellKind::Tetrahedron,
+                ("3D8N", 3) => CellKind::Hexahedron,
+                _ => return Err(format!("{}: element {id} is a {}, not a linear {dim}D element talus reads", body_file.display(), e.kind)),
+            };
+            for n in &e.nodes {
+                let x = body_mdpa
+                    .nodes
+                    .get(n)
+                    .ok_or_else(|| format!("{}: element {id} names node {n}, which the file does not hold", body_file.display()))?;
+                used.insert(*n, *x);
+            }
+            cells.push((kind, e.nodes.clone()));
+        }
+        if cells.is_empty() {
+            return Err(format!("{}: sub model part {local} has no elements", body_file.display()));
+        }
+        let mesh_name = format!("{local}.msh");
+        meshes.push((mesh_name.clone(), crate::gmsh::write_ascii(dim, &local, &used, &cells)));
+        let _ = writeln!(bodies, "\n[[bodies]]\nname = \"{local}\"\nshape = \"mesh\"\nfile = \"{mesh_name}\"\nmaterial = \"{local}\"");
+        if let Some(n) = var("MATERIAL_POINTS_PER_ELEMENT") {
+            let _ = writeln!(bodies, "points_per_cell = {}", n as usize);
+        }
+    }
+
+    // The case file.
+    let mut case = String::new();
+    let _ = writeln!(case, "# Imported from the Kratos MPM case {pp_name} by `talus import kratos`.");
+    for n in &notes {
+        let _ = writeln!(case, "# note: {n}");
+    }
+    let _ = writeln!(case, "title = {:?}", format!("{title} (imported from Kratos MPM)"));
+    let _ = writeln!(
+        case,
+        "\n[grid]\nmin = {:?}\nmax = {:?}\ncell_size = {:?}\nelement = \"{}\"",
+        lattice.min, lattice.max, lattice.cell_size, lattice.element
+    );
+    if let Some(d) = lattice.diagonal {
+        let name = match d {
+            Diagonal::Right => "right",
+            Diagonal::Left => "left",
+            Diagonal::Alternate => "alternate",
+        };
+        let _ = writeln!(case, "diagonal = \"{name}\"");
+    }
+    let _ = writeln!(case, "\n[boundary]");
+    for s in &sides {
+        let _ = writeln!(case, "{s} = \"{}\"", condition[s]);
+    }
+    let _ = writeln!(case, "\n[loads]\ngravity = {gravity:?}");
+    case.push_str(&materials);
+    case.push_str(&bodies);
+    let _ = writeln!(
+        case,
+        "\n[solver]\nformulation = \"{}\"\ntime_scheme = \"{scheme}\"\ndt = {dt:?}\nend_time = {end_time:?}",
+        if mixed { "mixed" } else { "irreducible" }
+    );
+    if let Some(n) = get("solver_settings.max_iteration").and_then(Value::as_u64) {
+        let _ = writeln!(case, "max_iterations = {n}");
+    }
+    if let Some(r) = get("solver_settings.residual_relative_tolerance").and_then(Value::as_f64) {
+        let _ = writeln!(case, "rel_tol = {r:?}");
+    }
+    let every = end_time / 20.0;
+    let _ = writeln!(case, "\n[output]\nevery = {every:?}      # a twentieth of the run");
+    Ok(Imported { case, meshes, notes })
+}
+
+/// Write an imported case into `out` (created; refused when it already holds a case.toml).
+pub fn write(imported: &Imported, out: &Path) -> Result<PathBuf, String> {
+    let case = out.join("case.toml");
+    if case.exists() {
+        return Err(format!("{} exists: import into a new folder", case.display()));
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, text) in &imported.meshes {
+        crate::output::atomic::write_atomic(&out.join(name), text.as_bytes()).map_err(|e| format!("{}: {e}", out.join(name).display()))?;
+    }
+    crate::output::atomic::write_atomic(&case, imported.case.as_bytes()).map_err(|e| format!("{}: {e}", case.display()))?;
+    Ok(case)
+}
+
+fn read_json(path: &Path) -> Result<Value, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))
+}
+
+fn mdpa_path(dir: &Path, name: &str) -> PathBuf {
+    let p = dir.join(name);
+    if p.extension().is_some_and(|e| e == "mdpa") { p } else { dir.join(format!("{name}.mdpa")) }
+}
+
+fn side_names(dim: usize) -> Vec<&'static str> {
+    crate::math::dim::side_names(dim).iter().flat_map(|&(lo, hi)| [lo, hi]).collect()
+}
+
+/// A bare TOML key when the name allows one, else quoted.
+fn toml_key(name: &str) -> String {
+    if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        name.to_string()
+    } else {
+        format!("{name:?}")
+    }
+}
+
+/// The side whose nodes are exactly `nodes`, with its normal axis.
+fn whole_side(m: &mdpa::Mdpa, l: &grid::Lattice, nodes: &[usize]) -> Option<(&'static str, usize)> {
+    let dim = l.min.len();
+    let names = side_names(dim);
+    let tol = 1e-6 * l.cell_size;
+    for axis in 0..dim {
+        for (end, bound) in [(0, l.min[axis]), (1, l.max[axis])] {
+            let on: Vec<usize> = m.nodes.iter().filter(|(_, x)| (x[axis] - bound).abs() <= tol).map(|(id, _)| *id).collect();
+            let mut given: Vec<usize> = nodes.to_vec();
+            given.sort();
+            given.dedup();
+            if given == on {
+                return Some((names[2 * axis + end], axis));
+            }
+        }
+    }
+    None
+}
