@@ -7,8 +7,12 @@ use std::path::Path;
 use talus::case::{Case, build};
 use talus::simulation::Simulation;
 
-/// q/c after each millimetre of settlement, on cells of B/n.
+/// q/c after each millimetre of settlement, on cells of B/n, with the case's law or another.
 fn load_settlement(n: usize) -> Vec<f64> {
+    load_settlement_with(n, &[])
+}
+
+fn load_settlement_with(n: usize, extra: &[&str]) -> Vec<f64> {
     let h = 1.0 / n as f64;
     let top = 2.0 + 2.0 * h;
     let sets = [
@@ -17,6 +21,7 @@ fn load_settlement(n: usize) -> Vec<f64> {
         format!("rigid_bodies.0.max=[0.5,{top}]"),
         "solver.end_time=20.0".to_string(),
     ];
+    let sets: Vec<String> = sets.into_iter().chain(extra.iter().map(|s| s.to_string())).collect();
     let case = Case::load(Path::new("cases/footing_prandtl.toml"), &sets).unwrap();
     let b = build::<2>(&case).unwrap();
     let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
@@ -49,4 +54,18 @@ fn a_rough_footing_reaches_prandtls_bearing_capacity() {
     // irreducible element does not show (docs/verification.md, "Strip footing").
     assert!((peaks[0] - 1.0).abs() < 0.10, "{peaks:?}");
     assert!((peaks[1] - 1.0).abs() < 0.05, "{peaks:?}");
+}
+
+#[test]
+fn mohr_coulomb_without_friction_is_tresca() {
+    // Mohr-Coulomb with φ = 0 is Tresca itself, (σ₁ − σ₃)/2 ≤ c, in any stress state — no
+    // plane-strain matching — so the same case reaches Prandtl's capacity with it. Measured:
+    // 1.106 on B/10 and 1.023 on B/20 (Drucker-Prager 1.082, 0.993): converging from above;
+    // B/20 within the 5%, with the same plateau as above.
+    let prandtl = 2.0 + std::f64::consts::PI;
+    let q = load_settlement_with(20, &["materials.clay.model=\"mohr_coulomb\""]);
+    let peak = q.iter().cloned().fold(0.0, f64::max) / prandtl;
+    eprintln!("Mohr-Coulomb B/20: q/c = {q:.3?}; largest {peak:.4} × (2 + π)");
+    assert!((q[19] - q[14]).abs() < 0.1 * q[4], "{q:?}");
+    assert!((peak - 1.0).abs() < 0.05, "{peak}");
 }

@@ -11,7 +11,7 @@
 //! Particle fields ([`ParticleField`]): displacement, velocity, acceleration (vectors), Cauchy
 //! stress (tensor), pressure p = −tr σ / 3 (Pa, compression positive), von Mises stress
 //! √(3/2)‖dev σ‖, accumulated plastic strain, J = det F, mass, volume, regime (0 elastic,
-//! 1 plastic, 2 apex), material and body ids. Grid fields ([`GridField`]): nodal mass, velocity,
+//! 1 plastic, 2 apex, 3 Mohr-Coulomb edge), material and body ids. Grid fields ([`GridField`]): nodal mass, velocity,
 //! active flag and (mixed formulation) the nodal pressure p = −π/J̄ ≈ −π (compression positive).
 
 use super::atomic::write_atomic;
