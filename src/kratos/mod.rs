@@ -42,35 +42,30 @@ pub struct Imported {
 /// Read and translate the Kratos case whose ProjectParameters.json is `project`.
 pub fn translate(project: &Path) -> Result<Imported, String> {
     let dir = project.parent().unwrap_or(Path::new("."));
-    let pp_name = project.display().to_string();
-    let pp: Value = read_json(project)?;
-    let key_err = |key: &str, msg: &str| format!("{pp_name}: {key}: {msg}");
-    let get = |path: &str| -> Option<&Value> { path.split('.').try_fold(&pp, |v, k| v.get(k)) };
-    let need_str = |path: &str| get(path).and_then(Value::as_str).ok_or_else(|| key_err(path, "missing (a string)"));
-    let need_f64 = |path: &str| get(path).and_then(Value::as_f64).ok_or_else(|| key_err(path, "missing (a number)"));
+    let p = Project { value: read_json(project)?, name: project.display().to_string() };
     let mut notes = Vec::new();
 
-    let dim = get("solver_settings.domain_size").and_then(Value::as_u64).unwrap_or(2) as usize;
+    let dim = p.get("solver_settings.domain_size").and_then(Value::as_u64).unwrap_or(2) as usize;
     if dim != 2 && dim != 3 {
-        return Err(key_err("solver_settings.domain_size", &format!("{dim}: talus runs 2 (plane strain) or 3")));
+        return Err(p.err("solver_settings.domain_size", &format!("{dim}: talus runs 2 (plane strain) or 3")));
     }
-    if get("problem_data.start_time").and_then(Value::as_f64).unwrap_or(0.0) != 0.0 {
-        return Err(key_err("problem_data.start_time", "talus runs start at t = 0"));
+    if p.get("problem_data.start_time").and_then(Value::as_f64).unwrap_or(0.0) != 0.0 {
+        return Err(p.err("problem_data.start_time", "talus runs start at t = 0"));
     }
-    let end_time = need_f64("problem_data.end_time")?;
-    let dt = need_f64("solver_settings.time_stepping.time_step")?;
-    let title = get("problem_data.problem_name").and_then(Value::as_str).unwrap_or("kratos case").to_string();
+    let end_time = p.need_f64("problem_data.end_time")?;
+    let dt = p.need_f64("solver_settings.time_stepping.time_step")?;
+    let title = p.get("problem_data.problem_name").and_then(Value::as_str).unwrap_or("kratos case").to_string();
 
     // Time integration.
-    let explicit = get("solver_settings.time_integration_method").and_then(Value::as_str) == Some("explicit");
-    let solver_type = get("solver_settings.solver_type").and_then(Value::as_str).unwrap_or("Dynamic");
-    let scheme = match (solver_type, get("solver_settings.scheme_type").and_then(Value::as_str).unwrap_or("newmark")) {
+    let explicit = p.get("solver_settings.time_integration_method").and_then(Value::as_str) == Some("explicit");
+    let solver_type = p.get("solver_settings.solver_type").and_then(Value::as_str).unwrap_or("Dynamic");
+    let scheme = match (solver_type, p.get("solver_settings.scheme_type").and_then(Value::as_str).unwrap_or("newmark")) {
         ("Quasi-static" | "Static" | "quasi_static" | "static", _) => "quasi_static",
         (_, "newmark") => "newmark",
         (_, "bossak") => "bossak",
         (_, "central_difference") if explicit => "newmark",
         (_, other) => {
-            return Err(key_err("solver_settings.scheme_type", &format!("\"{other}\": talus has newmark, bossak and quasi-static")));
+            return Err(p.err("solver_settings.scheme_type", &format!("\"{other}\": talus has newmark, bossak and quasi-static")));
         }
     };
     if explicit {
@@ -78,40 +73,92 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
             "solver_settings.time_integration_method = \"explicit\": talus is implicit; the case runs with its Newmark scheme at the same Δt = {dt} s (which it does not need: a larger Δt is stable)"
         ));
     }
-    let mixed = get("solver_settings.pressure_dofs").and_then(Value::as_bool).unwrap_or(false);
+    let mixed = p.get("solver_settings.pressure_dofs").and_then(Value::as_bool).unwrap_or(false);
 
     // The background grid.
-    let grid_file = mdpa_path(dir, need_str("solver_settings.grid_model_import_settings.input_filename")?);
+    let grid_file = mdpa_path(dir, p.need_str("solver_settings.grid_model_import_settings.input_filename")?);
     let grid_mdpa = mdpa::read(&grid_file)?;
     let lattice = grid::lattice(&grid_mdpa, dim).map_err(|m| {
         format!(
-            "{}: {m} (talus builds structured background grids only; key solver_settings.grid_model_import_settings of {pp_name})",
-            grid_file.display()
+            "{}: {m} (talus builds structured background grids only; key solver_settings.grid_model_import_settings of {})",
+            grid_file.display(),
+            p.name
         )
     })?;
 
-    // Boundary conditions on the grid's sides.
+    let sides = side_names(dim);
+    let condition = boundary(&p, &grid_mdpa, &lattice, &grid_file)?;
+    let gravity = gravity(&p, dim)?;
+    let (materials, bodies, meshes) = materials_and_bodies(&p, dir, dim, mixed, &mut notes)?;
+
+    // The case file.
+    let mut case = String::new();
+    let _ = writeln!(case, "# Imported from the Kratos MPM case {} by `talus import kratos`.", p.name);
+    for n in &notes {
+        let _ = writeln!(case, "# note: {n}");
+    }
+    let _ = writeln!(case, "title = {:?}", format!("{title} (imported from Kratos MPM)"));
+    let _ = writeln!(
+        case,
+        "\n[grid]\nmin = {:?}\nmax = {:?}\ncell_size = {:?}\nelement = \"{}\"",
+        lattice.min, lattice.max, lattice.cell_size, lattice.element
+    );
+    if let Some(d) = lattice.diagonal {
+        let name = match d {
+            Diagonal::Right => "right",
+            Diagonal::Left => "left",
+            Diagonal::Alternate => "alternate",
+        };
+        let _ = writeln!(case, "diagonal = \"{name}\"");
+    }
+    let _ = writeln!(case, "\n[boundary]");
+    for s in &sides {
+        let _ = writeln!(case, "{s} = \"{}\"", condition[s]);
+    }
+    let _ = writeln!(case, "\n[loads]\ngravity = {gravity:?}");
+    case.push_str(&materials);
+    case.push_str(&bodies);
+    let _ = writeln!(
+        case,
+        "\n[solver]\nformulation = \"{}\"\ntime_scheme = \"{scheme}\"\ndt = {dt:?}\nend_time = {end_time:?}",
+        if mixed { "mixed" } else { "irreducible" }
+    );
+    if let Some(n) = p.get("solver_settings.max_iteration").and_then(Value::as_u64) {
+        let _ = writeln!(case, "max_iterations = {n}");
+    }
+    if let Some(r) = p.get("solver_settings.residual_relative_tolerance").and_then(Value::as_f64) {
+        let _ = writeln!(case, "rel_tol = {r:?}");
+    }
+    let every = end_time / 20.0;
+    let _ = writeln!(case, "\n[output]\nevery = {every:?}      # a twentieth of the run");
+    Ok(Imported { case, meshes, notes })
+}
+
+/// The condition of each grid side, from the constraint processes (and the refusal of loads).
+fn boundary(
+    p: &Project,
+    grid_mdpa: &mdpa::Mdpa,
+    lattice: &grid::Lattice,
+    grid_file: &Path,
+) -> Result<BTreeMap<&'static str, &'static str>, String> {
+    let dim = lattice.min.len();
     let sides = side_names(dim);
     let mut condition: BTreeMap<&str, &str> = sides.iter().map(|s| (*s, "free")).collect();
-    let processes = |list: &str| get(&format!("processes.{list}")).and_then(Value::as_array).cloned().unwrap_or_default();
-    for (i, p) in processes("constraints_process_list").iter().enumerate() {
+    for (i, proc) in p.processes("constraints_process_list").iter().enumerate() {
         let key = format!("processes.constraints_process_list[{i}]");
-        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("");
-        let params = p.get("Parameters").cloned().unwrap_or(Value::Null);
+        let module = proc.get("python_module").and_then(Value::as_str).unwrap_or("");
+        let params = proc.get("Parameters").cloned().unwrap_or(Value::Null);
         let part = params.get("model_part_name").and_then(Value::as_str).unwrap_or("");
         let local = part.rsplit_once('.').map_or(part, |(_, l)| l);
         let nodes = &grid_mdpa
             .sub_model_parts
             .get(local)
             .ok_or_else(|| {
-                key_err(
-                    &format!("{key}.Parameters.model_part_name"),
-                    &format!("\"{part}\" is no sub model part of {}", grid_file.display()),
-                )
+                p.err(&format!("{key}.Parameters.model_part_name"), &format!("\"{part}\" is no sub model part of {}", grid_file.display()))
             })?
             .nodes;
-        let (side, normal) = whole_side(&grid_mdpa, &lattice, nodes).ok_or_else(|| {
-            key_err(
+        let (side, normal) = whole_side(grid_mdpa, lattice, nodes).ok_or_else(|| {
+            p.err(
                 &format!("{key}.Parameters.model_part_name"),
                 &format!("\"{part}\" is not one whole side of the grid (talus constrains whole sides)"),
             )
@@ -120,10 +167,9 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
             "assign_vector_variable_process" => {
                 let var = params.get("variable_name").and_then(Value::as_str).unwrap_or("");
                 if var != "DISPLACEMENT" {
-                    return Err(key_err(
-                        &format!("{key}.Parameters.variable_name"),
-                        &format!("\"{var}\": talus imports DISPLACEMENT constraints"),
-                    ));
+                    return Err(
+                        p.err(&format!("{key}.Parameters.variable_name"), &format!("\"{var}\": talus imports DISPLACEMENT constraints"))
+                    );
                 }
                 let constrained: Vec<bool> = params
                     .get("constrained")
@@ -133,7 +179,7 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
                 let values = params.get("value").and_then(Value::as_array).cloned().unwrap_or_default();
                 for (c, v) in values.iter().enumerate().take(dim) {
                     if constrained.get(c) == Some(&true) && v.as_f64().is_some_and(|x| x != 0.0) {
-                        return Err(key_err(
+                        return Err(p.err(
                             &format!("{key}.Parameters.value"),
                             "a non-zero prescribed displacement (talus moves rigid bodies instead)",
                         ));
@@ -145,54 +191,66 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
                 } else if fixed.iter().enumerate().all(|(c, &f)| f == (c == normal)) {
                     "slip"
                 } else {
-                    return Err(key_err(
+                    return Err(p.err(
                         &format!("{key}.Parameters.constrained"),
                         &format!("{constrained:?} on side {side}: talus fixes all components or the normal one"),
                     ));
                 }
             }
             "apply_mpm_slip_boundary_process" => "slip",
-            other => return Err(key_err(&format!("{key}.python_module"), &format!("\"{other}\" is not a constraint talus imports"))),
+            other => return Err(p.err(&format!("{key}.python_module"), &format!("\"{other}\" is not a constraint talus imports"))),
         };
         let interval = params.get("interval").and_then(Value::as_array);
         if interval.is_some_and(|a| a.first().and_then(Value::as_f64) != Some(0.0) || a.get(1).and_then(Value::as_str) != Some("End")) {
-            return Err(key_err(&format!("{key}.Parameters.interval"), "talus conditions hold for the whole run ([0.0, \"End\"])"));
+            return Err(p.err(&format!("{key}.Parameters.interval"), "talus conditions hold for the whole run ([0.0, \"End\"])"));
         }
         condition.insert(side, cond);
     }
-    for (i, p) in processes("loads_process_list").iter().enumerate() {
-        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("?");
-        return Err(key_err(
-            &format!("processes.loads_process_list[{i}].python_module"),
-            &format!("\"{module}\": loads are not imported yet"),
-        ));
+    if let Some(proc) = p.processes("loads_process_list").first() {
+        let module = proc.get("python_module").and_then(Value::as_str).unwrap_or("?");
+        return Err(p.err("processes.loads_process_list[0].python_module", &format!("\"{module}\": loads are not imported yet")));
     }
+    Ok(condition)
+}
+
+/// Gravity from the gravity processes.
+fn gravity(p: &Project, dim: usize) -> Result<Vec<f64>, String> {
     let mut gravity = vec![0.0; dim];
-    for (i, p) in processes("gravity").iter().enumerate() {
+    for (i, proc) in p.processes("gravity").iter().enumerate() {
         let key = format!("processes.gravity[{i}]");
-        let module = p.get("python_module").and_then(Value::as_str).unwrap_or("?");
+        let module = proc.get("python_module").and_then(Value::as_str).unwrap_or("?");
         if module != "assign_gravity_to_material_point_process" {
-            return Err(key_err(&format!("{key}.python_module"), &format!("\"{module}\" is not a gravity process talus imports")));
+            return Err(p.err(&format!("{key}.python_module"), &format!("\"{module}\" is not a gravity process talus imports")));
         }
-        let params = p.get("Parameters").cloned().unwrap_or(Value::Null);
+        let params = proc.get("Parameters").cloned().unwrap_or(Value::Null);
         let modulus =
-            params.get("modulus").and_then(Value::as_f64).ok_or_else(|| key_err(&format!("{key}.Parameters.modulus"), "missing"))?;
+            params.get("modulus").and_then(Value::as_f64).ok_or_else(|| p.err(&format!("{key}.Parameters.modulus"), "missing"))?;
         let direction: Vec<f64> =
             params.get("direction").and_then(Value::as_array).map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
         let norm = direction.iter().map(|d| d * d).sum::<f64>().sqrt();
         if direction.len() < dim || norm == 0.0 {
-            return Err(key_err(&format!("{key}.Parameters.direction"), "needs a non-zero direction"));
+            return Err(p.err(&format!("{key}.Parameters.direction"), "needs a non-zero direction"));
         }
         for k in 0..dim {
             gravity[k] += modulus * direction[k] / norm;
         }
     }
 
-    // Materials and the bodies that carry them.
-    let mat_file = dir.join(need_str("solver_settings.material_import_settings.materials_filename")?);
+    Ok(gravity)
+}
+
+/// The materials' and bodies' tables of the case, and the bodies' meshes.
+fn materials_and_bodies(
+    p: &Project,
+    dir: &Path,
+    dim: usize,
+    mixed: bool,
+    notes: &mut Vec<String>,
+) -> Result<(String, String, Vec<(String, String)>), String> {
+    let mat_file = dir.join(p.need_str("solver_settings.material_import_settings.materials_filename")?);
     let mat_name = mat_file.display().to_string();
     let mats: Value = read_json(&mat_file)?;
-    let body_file = mdpa_path(dir, need_str("solver_settings.model_import_settings.input_filename")?);
+    let body_file = mdpa_path(dir, p.need_str("solver_settings.model_import_settings.input_filename")?);
     let body_mdpa = mdpa::read(&body_file)?;
     let props = mats.get("properties").and_then(Value::as_array).ok_or_else(|| format!("{mat_name}: properties: missing (a list)"))?;
     let mut materials = String::new();
@@ -301,47 +359,31 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
         }
     }
 
-    // The case file.
-    let mut case = String::new();
-    let _ = writeln!(case, "# Imported from the Kratos MPM case {pp_name} by `talus import kratos`.");
-    for n in &notes {
-        let _ = writeln!(case, "# note: {n}");
+    Ok((materials, bodies, meshes))
+}
+
+/// ProjectParameters.json, read: its keys by dotted path, errors naming the file and key.
+struct Project {
+    value: Value,
+    name: String,
+}
+
+impl Project {
+    fn get(&self, path: &str) -> Option<&Value> {
+        path.split('.').try_fold(&self.value, |v, k| v.get(k))
     }
-    let _ = writeln!(case, "title = {:?}", format!("{title} (imported from Kratos MPM)"));
-    let _ = writeln!(
-        case,
-        "\n[grid]\nmin = {:?}\nmax = {:?}\ncell_size = {:?}\nelement = \"{}\"",
-        lattice.min, lattice.max, lattice.cell_size, lattice.element
-    );
-    if let Some(d) = lattice.diagonal {
-        let name = match d {
-            Diagonal::Right => "right",
-            Diagonal::Left => "left",
-            Diagonal::Alternate => "alternate",
-        };
-        let _ = writeln!(case, "diagonal = \"{name}\"");
+    fn err(&self, key: &str, msg: &str) -> String {
+        format!("{}: {key}: {msg}", self.name)
     }
-    let _ = writeln!(case, "\n[boundary]");
-    for s in &sides {
-        let _ = writeln!(case, "{s} = \"{}\"", condition[s]);
+    fn need_str(&self, path: &str) -> Result<&str, String> {
+        self.get(path).and_then(Value::as_str).ok_or_else(|| self.err(path, "missing (a string)"))
     }
-    let _ = writeln!(case, "\n[loads]\ngravity = {gravity:?}");
-    case.push_str(&materials);
-    case.push_str(&bodies);
-    let _ = writeln!(
-        case,
-        "\n[solver]\nformulation = \"{}\"\ntime_scheme = \"{scheme}\"\ndt = {dt:?}\nend_time = {end_time:?}",
-        if mixed { "mixed" } else { "irreducible" }
-    );
-    if let Some(n) = get("solver_settings.max_iteration").and_then(Value::as_u64) {
-        let _ = writeln!(case, "max_iterations = {n}");
+    fn need_f64(&self, path: &str) -> Result<f64, String> {
+        self.get(path).and_then(Value::as_f64).ok_or_else(|| self.err(path, "missing (a number)"))
     }
-    if let Some(r) = get("solver_settings.residual_relative_tolerance").and_then(Value::as_f64) {
-        let _ = writeln!(case, "rel_tol = {r:?}");
+    fn processes(&self, list: &str) -> Vec<Value> {
+        self.get(&format!("processes.{list}")).and_then(Value::as_array).cloned().unwrap_or_default()
     }
-    let every = end_time / 20.0;
-    let _ = writeln!(case, "\n[output]\nevery = {every:?}      # a twentieth of the run");
-    Ok(Imported { case, meshes, notes })
 }
 
 /// Write an imported case into `out` (created; refused when it already holds a case.toml).
