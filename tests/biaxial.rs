@@ -1,0 +1,92 @@
+//! A plane-strain biaxial test: a block under a lateral pressure p, compressed by a smooth rigid
+//! platen until it fails. The state is homogeneous (smooth platen, rollers), so linear elements
+//! carry it exactly, and the platen's stress at failure is Mohr-Coulomb's closed form whatever the
+//! out-of-plane stress (tension positive; σ₁ = −p the lateral, σ₃ = −q the axial stress):
+//!
+//! ```text
+//!   (σ₁ − σ₃) + (σ₁ + σ₃) sin φ = 2 c cos φ   ⇒   q = (2 c cos φ + p (1 + sin φ)) / (1 − sin φ)
+//! ```
+//!
+//! Drucker-Prager's cone, in this plane-strain state, lands 1.3% off it.
+
+mod common;
+use common::simulation;
+
+/// The platen's mean stress after pushing the block (0.4 × 0.6 m) by `strain`, with the law.
+fn biaxial(model: &str, c: f64, strain: f64) -> f64 {
+    let (w, h, p) = (0.4, 0.6, 2e3);
+    let text = format!(
+        r#"
+[grid]
+min = [0.0, 0.0]
+max = [{w}, 0.8]
+cell_size = 0.05
+element = "quad"
+
+[boundary]
+left = "slip"
+bottom = "slip"
+
+[loads]
+gravity = [0.0, 0.0]
+
+[[loads.tractions]]
+side = "right"
+traction = [-{p}, 0.0]
+min = [{w}, 0.0]
+max = [{w}, {h}]
+
+[materials.soil]
+model = "{model}"
+density = 2000.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+friction_angle = 30.0
+cohesion = {c}
+
+[[bodies]]
+shape = "rectangle"
+material = "soil"
+min = [0.0, 0.0]
+max = [{w}, {h}]
+
+[[rigid_bodies]]
+name = "platen"
+min = [0.0, {h}]
+max = [{w}, 0.7]
+velocity = [0.0, -{v}]
+contact = "slip"
+normal = "y"
+
+[solver]
+time_scheme = "quasi_static"
+dt = 0.05
+end_time = 1.0
+rel_tol = 1e-10
+"#,
+        v = strain * h
+    );
+    let mut sim = simulation::<2>(&text);
+    sim.advance_to(1.0, &mut ()).unwrap();
+    sim.stepper.body_forces()[0][1] / w
+}
+
+#[test]
+fn mohr_coulomb_fails_at_the_closed_form_axial_stress() {
+    let (p, phi) = (2e3, 30f64.to_radians());
+    let closed_form = |c: f64| (2.0 * c * phi.cos() + p * (1.0 + phi.sin())) / (1.0 - phi.sin());
+    for c in [1e3, 0.0] {
+        // Failure near an axial strain of (q − p)(1 − ν²)/E ≤ 7e-4; pushed to 3e-3, the plateau.
+        let q = closed_form(c);
+        let mc = biaxial("mohr_coulomb", c, 3e-3);
+        eprintln!("c = {c}: platen stress {mc:.1} Pa, closed form {q:.1} Pa ({:+.1e})", mc / q - 1.0);
+        // Finite strain: the platen's force over the reference width, the dead lateral load
+        // over the reference height: O(ε) = 3e-3 relative, the bound (measured: 2.4e-4, 2.8e-4).
+        assert!((mc / q - 1.0).abs() < 3e-3, "c = {c}: Mohr-Coulomb {mc} vs {q}");
+    }
+    // The test tells the laws apart: Drucker-Prager's cone, whose plane-strain strength depends
+    // on the out-of-plane stress, lands outside the bound (measured: −1.3%).
+    let dp = biaxial("drucker_prager", 0.0, 3e-3);
+    eprintln!("Drucker-Prager, c = 0: {dp:.1} Pa ({:+.1e})", dp / closed_form(0.0) - 1.0);
+    assert!((dp / closed_form(0.0) - 1.0).abs() > 3e-3, "Drucker-Prager {dp}");
+}
