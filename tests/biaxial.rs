@@ -90,3 +90,87 @@ fn mohr_coulomb_fails_at_the_closed_form_axial_stress() {
     eprintln!("Drucker-Prager, c = 0: {dp:.1} Pa ({:+.1e})", dp / closed_form(0.0) - 1.0);
     assert!((dp / closed_form(0.0) - 1.0).abs() > 3e-3, "Drucker-Prager {dp}");
 }
+
+/// The same test in 3D: a square prism (0.4 × 0.4 × 0.6 m) under the lateral pressure p on two
+/// sides (rollers on the other two and the base), pushed by a smooth platen on top — triaxial
+/// compression, σ₁ = σ₂ = −p: the state returns to the hexagon's edge, and the closed form is the
+/// same.
+fn triaxial(c: f64, strain: f64) -> (f64, usize) {
+    let (w, h, p) = (0.4, 0.6, 2e3);
+    let text = format!(
+        r#"
+[grid]
+min = [0.0, 0.0, 0.0]
+max = [{w}, {w}, 0.8]
+cell_size = 0.1
+element = "hexahedron"
+
+[boundary]
+left = "slip"
+front = "slip"
+bottom = "slip"
+
+[loads]
+gravity = [0.0, 0.0, 0.0]
+
+[[loads.tractions]]
+side = "right"
+traction = [-{p}, 0.0, 0.0]
+min = [{w}, 0.0, 0.0]
+max = [{w}, {w}, {h}]
+
+[[loads.tractions]]
+side = "back"
+traction = [0.0, -{p}, 0.0]
+min = [0.0, {w}, 0.0]
+max = [{w}, {w}, {h}]
+
+[materials.soil]
+model = "mohr_coulomb"
+density = 2000.0
+youngs_modulus = 1e7
+poisson_ratio = 0.3
+friction_angle = 30.0
+cohesion = {c}
+
+[[bodies]]
+shape = "box"
+material = "soil"
+min = [0.0, 0.0, 0.0]
+max = [{w}, {w}, {h}]
+
+[[rigid_bodies]]
+name = "platen"
+min = [0.0, 0.0, {h}]
+max = [{w}, {w}, 0.7]
+velocity = [0.0, 0.0, -{v}]
+contact = "slip"
+normal = "z"
+
+[solver]
+time_scheme = "quasi_static"
+dt = 0.05
+end_time = 1.0
+rel_tol = 1e-10
+"#,
+        v = strain * h
+    );
+    let mut sim = simulation::<3>(&text);
+    sim.advance_to(1.0, &mut ()).unwrap();
+    let on_edge = sim.particles.regime.iter().filter(|&&r| r == talus::material::Regime::Edge as u8).count();
+    (sim.stepper.body_forces()[0][2] / (w * w), on_edge)
+}
+
+#[test]
+fn mohr_coulomb_in_3d_triaxial_compression_fails_at_the_closed_form_stress() {
+    let (p, phi) = (2e3, 30f64.to_radians());
+    for c in [1e3, 0.0] {
+        let q = (2.0 * c * phi.cos() + p * (1.0 + phi.sin())) / (1.0 - phi.sin());
+        let (mc, on_edge) = triaxial(c, 3e-3);
+        eprintln!("3D, c = {c}: platen stress {mc:.1} Pa, closed form {q:.1} Pa ({:+.1e}); {on_edge} points on an edge", mc / q - 1.0);
+        // As in plane strain: O(ε) = 3e-3 of finite strain.
+        assert!((mc / q - 1.0).abs() < 3e-3, "c = {c}: {mc} vs {q}");
+        // Every point flows on the σ₁ = σ₂ edge (the 96 cells' 8 points each).
+        assert_eq!(on_edge, 768, "c = {c}");
+    }
+}
