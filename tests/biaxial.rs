@@ -12,9 +12,29 @@
 mod common;
 use common::simulation;
 
+/// Lateral pressure p (Pa) and friction angle of both tests.
+const P: f64 = 2e3;
+const PHI_DEG: f64 = 30.0;
+
+/// The soil of both tests: E = 10 MPa, ν = 0.3, φ = 30°, cohesion c.
+fn soil(model: &str, c: f64) -> String {
+    format!(
+        "[materials.soil]\nmodel = \"{model}\"\ndensity = 2000.0\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\nfriction_angle = {PHI_DEG}\ncohesion = {c}\n"
+    )
+}
+
+/// Quasi-static steps of 5% of the push, solved tightly.
+const SOLVER: &str = "[solver]\ntime_scheme = \"quasi_static\"\ndt = 0.05\nend_time = 1.0\nrel_tol = 1e-10\n";
+
+/// Mohr-Coulomb's axial stress at failure under the lateral pressure P.
+fn closed_form(c: f64) -> f64 {
+    let phi = PHI_DEG.to_radians();
+    (2.0 * c * phi.cos() + P * (1.0 + phi.sin())) / (1.0 - phi.sin())
+}
+
 /// The platen's mean stress after pushing the block (0.4 × 0.6 m) by `strain`, with the law.
 fn biaxial(model: &str, c: f64, strain: f64) -> f64 {
-    let (w, h, p) = (0.4, 0.6, 2e3);
+    let (w, h, p) = (0.4, 0.6, P);
     let text = format!(
         r#"
 [grid]
@@ -36,13 +56,7 @@ traction = [-{p}, 0.0]
 min = [{w}, 0.0]
 max = [{w}, {h}]
 
-[materials.soil]
-model = "{model}"
-density = 2000.0
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-friction_angle = 30.0
-cohesion = {c}
+{soil}
 
 [[bodies]]
 shape = "rectangle"
@@ -58,13 +72,11 @@ velocity = [0.0, -{v}]
 contact = "slip"
 normal = "y"
 
-[solver]
-time_scheme = "quasi_static"
-dt = 0.05
-end_time = 1.0
-rel_tol = 1e-10
+{solver}
 "#,
-        v = strain * h
+        v = strain * h,
+        soil = soil(model, c),
+        solver = SOLVER
     );
     let mut sim = simulation::<2>(&text);
     sim.advance_to(1.0, &mut ()).unwrap();
@@ -73,8 +85,6 @@ rel_tol = 1e-10
 
 #[test]
 fn mohr_coulomb_fails_at_the_closed_form_axial_stress() {
-    let (p, phi) = (2e3, 30f64.to_radians());
-    let closed_form = |c: f64| (2.0 * c * phi.cos() + p * (1.0 + phi.sin())) / (1.0 - phi.sin());
     for c in [1e3, 0.0] {
         // Failure near an axial strain of (q − p)(1 − ν²)/E ≤ 7e-4; pushed to 3e-3, the plateau.
         let q = closed_form(c);
@@ -96,7 +106,7 @@ fn mohr_coulomb_fails_at_the_closed_form_axial_stress() {
 /// compression, σ₁ = σ₂ = −p: the state returns to the hexagon's edge, and the closed form is the
 /// same.
 fn triaxial(c: f64, strain: f64) -> (f64, usize) {
-    let (w, h, p) = (0.4, 0.6, 2e3);
+    let (w, h, p) = (0.4, 0.6, P);
     let text = format!(
         r#"
 [grid]
@@ -125,13 +135,7 @@ traction = [0.0, -{p}, 0.0]
 min = [0.0, {w}, 0.0]
 max = [{w}, {w}, {h}]
 
-[materials.soil]
-model = "mohr_coulomb"
-density = 2000.0
-youngs_modulus = 1e7
-poisson_ratio = 0.3
-friction_angle = 30.0
-cohesion = {c}
+{soil}
 
 [[bodies]]
 shape = "box"
@@ -147,13 +151,11 @@ velocity = [0.0, 0.0, -{v}]
 contact = "slip"
 normal = "z"
 
-[solver]
-time_scheme = "quasi_static"
-dt = 0.05
-end_time = 1.0
-rel_tol = 1e-10
+{solver}
 "#,
-        v = strain * h
+        v = strain * h,
+        soil = soil("mohr_coulomb", c),
+        solver = SOLVER
     );
     let mut sim = simulation::<3>(&text);
     sim.advance_to(1.0, &mut ()).unwrap();
@@ -163,9 +165,8 @@ rel_tol = 1e-10
 
 #[test]
 fn mohr_coulomb_in_3d_triaxial_compression_fails_at_the_closed_form_stress() {
-    let (p, phi) = (2e3, 30f64.to_radians());
     for c in [1e3, 0.0] {
-        let q = (2.0 * c * phi.cos() + p * (1.0 + phi.sin())) / (1.0 - phi.sin());
+        let q = closed_form(c);
         let (mc, on_edge) = triaxial(c, 3e-3);
         eprintln!("3D, c = {c}: platen stress {mc:.1} Pa, closed form {q:.1} Pa ({:+.1e}); {on_edge} points on an edge", mc / q - 1.0);
         // As in plane strain: O(ε) = 3e-3 of finite strain.

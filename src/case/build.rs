@@ -299,7 +299,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Tractions on the grid's sides.
     for (i, tr) in s.loads.tractions.iter().enumerate() {
         let key = |k: &str| format!("loads.tractions[{i}].{k}");
-        let names: Vec<&str> = side_names(D).iter().flat_map(|&(lo, hi)| [lo, hi]).collect();
+        let names = crate::math::dim::all_side_names(D);
         c.require(names.contains(&tr.side.as_str()), &key("side"), &tr.side, &format!("must be one of {names:?}"))?;
         let traction: [f64; D] = c.vector(&key("traction"), &tr.traction)?;
         let within = match (&tr.min, &tr.max) {

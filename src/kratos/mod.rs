@@ -86,7 +86,7 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
         )
     })?;
 
-    let sides = side_names(dim);
+    let sides = crate::math::dim::all_side_names(dim);
     let condition = boundary(&p, &grid_mdpa, &lattice, &grid_file)?;
     let gravity = gravity(&p, dim)?;
     let (materials, bodies, meshes) = materials_and_bodies(&p, dir, dim, mixed, &mut notes)?;
@@ -142,7 +142,7 @@ fn boundary(
     grid_file: &Path,
 ) -> Result<BTreeMap<&'static str, &'static str>, String> {
     let dim = lattice.min.len();
-    let sides = side_names(dim);
+    let sides = crate::math::dim::all_side_names(dim);
     let mut condition: BTreeMap<&str, &str> = sides.iter().map(|s| (*s, "free")).collect();
     for (i, proc) in p.processes("constraints_process_list").iter().enumerate() {
         let key = format!("processes.constraints_process_list[{i}]");
@@ -410,10 +410,6 @@ fn mdpa_path(dir: &Path, name: &str) -> PathBuf {
     if p.extension().is_some_and(|e| e == "mdpa") { p } else { dir.join(format!("{name}.mdpa")) }
 }
 
-fn side_names(dim: usize) -> Vec<&'static str> {
-    crate::math::dim::side_names(dim).iter().flat_map(|&(lo, hi)| [lo, hi]).collect()
-}
-
 /// A bare TOML key when the name allows one, else quoted.
 fn toml_key(name: &str) -> String {
     if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
@@ -426,7 +422,7 @@ fn toml_key(name: &str) -> String {
 /// The side whose nodes are exactly `nodes`, with its normal axis.
 fn whole_side(m: &mdpa::Mdpa, l: &grid::Lattice, nodes: &[usize]) -> Option<(&'static str, usize)> {
     let dim = l.min.len();
-    let names = side_names(dim);
+    let names = crate::math::dim::all_side_names(dim);
     let tol = 1e-6 * l.cell_size;
     for axis in 0..dim {
         for (end, bound) in [(0, l.min[axis]), (1, l.max[axis])] {

@@ -122,6 +122,11 @@ pub fn side_names(dim: usize) -> &'static [(&'static str, &'static str)] {
     }
 }
 
+/// Every side's name, low then high on each axis in turn (left, right, bottom, top in 2D).
+pub fn all_side_names(dim: usize) -> Vec<&'static str> {
+    side_names(dim).iter().flat_map(|&(lo, hi)| [lo, hi]).collect()
+}
+
 /// Axis names.
 pub const AXES: [&str; 3] = ["x", "y", "z"];
 

@@ -30,7 +30,7 @@ pub use principal_return::{Branch, Hexagon, PrincipalReturn};
 use super::hencky::{Hencky, Spectral};
 use super::transmitted::transmitted_pressure;
 use super::{ConstitutiveLaw, History, PointTangent, Regime, Response};
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, norm, volumetric_split};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev};
 
 const SQRT2_3: f64 = 0.816_496_580_927_726;
 
@@ -190,15 +190,17 @@ impl ConstitutiveLaw for MohrCoulomb {
         if r.regime == Regime::Elastic {
             return History { be: *be_trial, eps_p: history.eps_p };
         }
-        let theta = volumetric_split(be_trial).0 - 2.0 * self.hexagon.sin_psi * r.dgamma;
-        let s = dev(&r.tau);
+        // τ is coaxial with bᵉ_tr (isotropy): its principal deviator in the trial's eigenbasis.
         let trial = Spectral::of(be_trial);
-        let s_tr = trial.assemble(self.elastic.deviator(&trial.eps));
-        let eps_p = history.eps_p + SQRT2_3 * norm(&(s_tr - s)) / (2.0 * self.elastic.shear);
+        let theta = trial.theta() - 2.0 * self.hexagon.sin_psi * r.dgamma;
+        let s_hat = trial.q.transpose() * dev(&r.tau) * trial.q;
+        let s: [f64; 3] = std::array::from_fn(|a| s_hat[(a, a)]);
+        let s_tr = self.elastic.deviator(&trial.eps);
+        let ds = (0..3).map(|a| (s_tr[a] - s[a]).powi(2)).sum::<f64>().sqrt();
+        let eps_p = history.eps_p + SQRT2_3 * ds / (2.0 * self.elastic.shear);
         // bᵉ = exp(2 ε), ε = θ/3 I + s/(2G): the stress s with the remembered volume θ.
-        let e = nalgebra::SymmetricEigen::new(s);
-        let lambda = e.eigenvalues.map(|sa| (2.0 * theta / 3.0 + sa / self.elastic.shear).exp());
-        History { be: e.eigenvectors * Mat3::from_diagonal(&lambda) * e.eigenvectors.transpose(), eps_p }
+        let lambda = s.map(|sa| (2.0 * theta / 3.0 + sa / self.elastic.shear).exp());
+        History { be: trial.assemble(lambda), eps_p }
     }
 
     fn bulk_modulus(&self) -> f64 {

@@ -1,7 +1,7 @@
 use super::*;
 use crate::material::DruckerPrager;
 use crate::material::testing::tangent_error;
-use crate::math::tensor::{basis, embed, eye, perturb, push};
+use crate::math::tensor::{basis, embed, eye, perturb, push, volumetric_split};
 use proptest::prelude::*;
 
 /// Seed sand as Kratos' column runs it: E = 200 kPa, ν = 0.29, φ = atan 0.633, ψ = 0, c = 0.
