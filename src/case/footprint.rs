@@ -24,15 +24,42 @@ const fn per_element(dim: usize) -> f64 {
     if dim == 2 { 180.0 } else { 100.0 }
 }
 
-/// What faer's conjugate gradient sets aside on its first use in a thread (the dense kernels'
-/// workspace, twice the L3 cache: 75 MB here, whatever the problem's size); only symmetric
-/// systems take that path.
-const CG_SCRATCH: f64 = 80e6;
+/// What faer's conjugate gradient sets aside on its first use in a thread: the dense kernels'
+/// workspace, twice the L3 cache (75 MB on a Xeon with a 37.5 MB L3, 17 MB on an EPYC with
+/// 8 MB), whatever the problem's size; only symmetric systems take that path. Where the cache
+/// size cannot be read (Linux's sysfs), 80 MB.
+fn cg_scratch() -> f64 {
+    l3_cache().map_or(80e6, |b| 2.0 * b)
+}
+
+/// The largest level-3 cache of CPU 0 (bytes), from /sys/devices/system/cpu/cpu0/cache.
+fn l3_cache() -> Option<f64> {
+    let dir = std::fs::read_dir("/sys/devices/system/cpu/cpu0/cache").ok()?;
+    let mut best: Option<f64> = None;
+    for entry in dir.flatten() {
+        let read = |name: &str| std::fs::read_to_string(entry.path().join(name)).ok();
+        if read("level").as_deref().map(str::trim) != Some("3") {
+            continue;
+        }
+        let size = read("size")?;
+        let size = size.trim();
+        let (digits, unit) = size.split_at(size.find(|c: char| !c.is_ascii_digit()).unwrap_or(size.len()));
+        let scale = match unit {
+            "" => 1.0,
+            "K" => 1024.0,
+            "M" => 1024.0 * 1024.0,
+            _ => return None,
+        };
+        let bytes = digits.parse::<f64>().ok()? * scale;
+        best = Some(best.map_or(bytes, |b: f64| b.max(bytes)));
+    }
+    best
+}
 
 /// Estimated peak heap bytes of a run; `symmetric`: its systems are symmetric (irreducible, every
 /// law with a symmetric tangent), so the Krylov path is CG.
 pub fn bytes(dim: usize, nodes: f64, elements: f64, points: f64, symmetric: bool) -> f64 {
-    points * per_point(dim) + nodes * per_node(dim) + elements * per_element(dim) + if symmetric { CG_SCRATCH } else { 0.0 }
+    points * per_point(dim) + nodes * per_node(dim) + elements * per_element(dim) + if symmetric { cg_scratch() } else { 0.0 }
 }
 
 /// Whether a model's systems are symmetric (see [`bytes`]).
