@@ -89,4 +89,5 @@ pub fn reset_reference<const D: usize>(materials: &[Material], p: &mut Particles
         p.v[i] = [0.0; D];
         p.a[i] = [0.0; D];
     }
+    p.affine.fill(Default::default());
 }

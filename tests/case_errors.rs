@@ -67,6 +67,34 @@ fn bad_values_name_key_and_value() {
     expect(&["bodies.0.material=\"snd\""], &["bodies[0].material", "snd", "sand"]);
     expect(&["bodies.0.points_per_cell=5"], &["bodies[0].points_per_cell", "5"]);
     expect(&["output.every=-1.0"], &["output.every", "-1.0"]);
+    expect(&["solver.transfer=\"apic\"", "solver.pic_fraction=0.1"], &["solver.pic_fraction", "0.1", "apic"]);
+    expect(&["solver.transfer=\"affine\""], &["solver.transfer", "affine"]);
+    expect(&["boundary.periodic=[\"w\"]"], &["boundary.periodic[0]", "w", "not an axis"]);
+    expect(&["boundary.periodic=[\"x\", \"x\"]"], &["boundary.periodic[1]", "named twice"]);
+    expect(&["boundary.periodic=[\"y\"]"], &["boundary.bottom", "periodic axis y"]);
+}
+
+#[test]
+fn a_periodic_axis_joins_its_sides() {
+    let o = vec!["boundary.periodic=[\"x\"]".to_string()];
+    let b = build::<2>(&Case::from_str(BASE, Path::new("case.toml"), &o).unwrap()).unwrap();
+    assert_eq!(b.model.mesh.periods, [Some(1.0), None]);
+}
+
+#[test]
+fn the_affine_transfer_starts_from_each_body_s_velocity_gradient() {
+    // A body spinning at ω = 3 rad/s with a stretching rate 0.5 along x: C_v = [ω]ₓ + L.
+    let o = ["solver.transfer=\"apic\"", "bodies.0.angular_velocity=[3.0]", "bodies.0.velocity_gradient=[[0.5, 0.0], [0.0, 0.0]]"];
+    let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+    let c = Case::from_str(BASE, Path::new("case.toml"), &o).unwrap();
+    let b = build::<2>(&c).unwrap();
+    assert_eq!(b.particles.affine.len(), b.particles.len());
+    for a in &b.particles.affine {
+        assert_eq!(a.v, [[0.5, -3.0], [3.0, 0.0]]);
+        assert_eq!(a.a, [[0.0; 2]; 2]);
+    }
+    let plain = build::<2>(&Case::from_str(BASE, Path::new("case.toml"), &[]).unwrap()).unwrap();
+    assert!(plain.particles.affine.is_empty(), "FLIP points carry affine fields");
 }
 
 #[test]

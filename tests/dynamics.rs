@@ -7,8 +7,10 @@ mod common;
 use common::*;
 use talus::grid::{Diagonal, ElementKind};
 use talus::model::{Model, SideCondition};
-use talus::particles::Particles;
-use talus::step::{Formulation, StepSettings, Stepper, TimeScheme};
+use talus::particles::generate::{BodyShape, seed_points};
+use talus::particles::{Affine, Particles};
+use talus::step::transfer::angular_momentum;
+use talus::step::{Formulation, StepSettings, Stepper, TimeScheme, Transfer};
 
 /// Points per cell for a kind.
 fn ppc(kind: ElementKind) -> usize {
@@ -268,7 +270,7 @@ fn rigid_rotation_in_3d() {
     // The rotation itself is not exact: the FLIP-type transfer on a linear basis loses angular
     // momentum at the partly filled cells of the body's edges (measured −5.4%, −5.5%, −5.7% at
     // 40, 80, 160 steps per quarter turn: a spatial error, not a time-step one), the known
-    // defect that an affine (APIC) transfer removes (issue #11). Bounds: the measured loss with
+    // defect that the affine transfer removes (a_spinning_disc_keeps_its_angular_momentum…). Bounds: the measured loss with
     // a margin of 2×, and |J − 1| at the centrifugal strain's order (8e-6 → 1e-4): a rigid
     // rotation is volume-preserving whatever the transfer does.
     for formulation in [Formulation::Irreducible, Formulation::Mixed] {
@@ -282,4 +284,109 @@ fn rigid_rotation_in_3d() {
         let (_, dlt, jt) = spin::<3>(ElementKind::Tet4, formulation, 40);
         assert!(dlt.abs() < 0.25 && jt < 1e-4, "Tet4: ΔL/L {dlt}, |J − 1| {jt}");
     }
+}
+
+/// A stiff disc (radius 0.15 m, three cells) spinning at ω = 2 rad/s about its centre, which
+/// sits off the grid's nodes, no gravity, for one revolution in `steps` steps — in 3D a disc
+/// two cells thick between slip planes (plane strain, as in 2D): returns the relative change of
+/// the angular momentum about z (the points' own plus, under the affine transfer, their affine
+/// fields') and of the kinetic energy of the points' velocities.
+fn spin_disc<const D: usize>(kind: ElementKind, formulation: Formulation, transfer: Transfer, pic: f64, steps: usize) -> (f64, f64) {
+    let h = 0.05;
+    let mesh = grid([0.0; D], std::array::from_fn(|k| [0.6, 0.6, 0.1][k]), h, kind, Diagonal::Alternate);
+    let mut model = Model::new(mesh, vec![neo_hookean(1000.0, 1e7, 0.3)], [0.0; D]);
+    if D == 3 {
+        constrain(&mut model, &[("bottom", SideCondition::Slip), ("top", SideCondition::Slip)]);
+    }
+    let (c, r, omega): ([f64; D], f64, f64) = (std::array::from_fn(|k| [0.31, 0.29, 0.05][k]), 0.15, 2.0);
+    let (lo, hi) =
+        (std::array::from_fn(|k| if k < 2 { c[k] - r } else { 0.0 }), std::array::from_fn(|k| if k < 2 { c[k] + r } else { 0.1 }));
+    let seeds = seed_points(&BodyShape::Box { min: lo, max: hi }, h / 2.0, ppc(kind), kind, Diagonal::Alternate)
+        .unwrap()
+        .into_iter()
+        .filter(|s| (s.x[0] - c[0]).hypot(s.x[1] - c[1]) < r)
+        .collect::<Vec<_>>();
+    let mut p = Particles::default();
+    p.add_body(&seeds, 1000.0, [0.0; D], 0, 0);
+    let w2 = omega * omega;
+    for i in 0..p.len() {
+        let r = [p.x[i][0] - c[0], p.x[i][1] - c[1]];
+        p.v[i][0] = -omega * r[1];
+        p.v[i][1] = omega * r[0];
+        // The centripetal acceleration, so that the disc starts in its steady rotation.
+        p.a[i][0] = -w2 * r[0];
+        p.a[i][1] = -w2 * r[1];
+    }
+    if transfer == Transfer::Apic {
+        let mut aff = Affine::<D>::default();
+        (aff.v[0][1], aff.v[1][0], aff.a[0][0], aff.a[1][1]) = (-omega, omega, -w2, -w2);
+        p.affine = vec![aff; p.len()];
+    }
+    let kinetic = |p: &Particles<D>| -> f64 { (0..p.len()).map(|i| 0.5 * p.mass[i] * p.v[i].iter().map(|v| v * v).sum::<f64>()).sum() };
+    let (l0, k0) = (angular_momentum(&model.mesh, &p, c)[2], kinetic(&p));
+    let dt = std::f64::consts::TAU / omega / steps as f64;
+    // Full Newton: the adaptive reuse of the tangent stalls above this tolerance on the
+    // triangles under FLIP (issue #13).
+    let settings = StepSettings {
+        formulation,
+        transfer,
+        pic_fraction: pic,
+        rel_tol: 1e-10,
+        reuse_tangent: false,
+        linear_solver: talus::linalg::LinearSolverKind::Direct,
+        ..Default::default()
+    };
+    let mut st = Stepper::new(settings);
+    for n in 0..steps {
+        if let Err(e) = st.step(&model, &mut p, 0.0, dt) {
+            panic!("{kind:?} {formulation:?} {transfer:?} λ = {pic}, step {n} of {steps}: {e}");
+        }
+    }
+    // The disc's centre does not move (zero linear momentum), so L about c stays L about it.
+    ((angular_momentum(&model.mesh, &p, c)[2] - l0) / l0, (kinetic(&p) - k0) / k0)
+}
+
+#[test]
+fn a_spinning_disc_keeps_its_angular_momentum_under_the_affine_transfer() {
+    // One revolution in 160 steps (ωΔt = 0.039), full Newton to 1e-10 of the force scale.
+    // APIC: the transfers conserve L exactly on simplices, nearly on quadrilaterals
+    // (src/step/transfer.rs); what is left is the time integrator's and Newton's error, measured
+    // 7e-8 to 1.0e-6 here (1e-7 to 1.4e-6 at 320 steps, 1.9e-4 at 80): bound 1e-5. The points'
+    // kinetic energy leaves out the affine fields' share, which changes as the points cross
+    // cells (measured 3e-6 to 5e-6): bound 1e-4. FLIP loses 15% (triangles) and 6.7%
+    // (quadrilaterals) at 80, 160 and 320 steps alike — a spatial error of the projection at
+    // the disc's partly filled rim cells; PIC stops the disc (−99.8% after 80 steps).
+    let steps = 160;
+    for formulation in [Formulation::Irreducible, Formulation::Mixed] {
+        for kind in [ElementKind::Tri3, ElementKind::Quad4] {
+            let (dl, dk) = spin_disc::<2>(kind, formulation, Transfer::Apic, 0.0, steps);
+            eprintln!("disc {formulation:?} {kind:?}: APIC ΔL/L {dl:+.3e} ΔK/K {dk:+.3e}");
+            assert!(dl.abs() < 1e-5 && dk.abs() < 1e-4, "APIC {formulation:?} {kind:?}: ΔL/L {dl}, ΔK/K {dk}");
+        }
+    }
+    for kind in [ElementKind::Tri3, ElementKind::Quad4] {
+        let (flip, _) = spin_disc::<2>(kind, Formulation::Irreducible, Transfer::Flip, 0.0, steps);
+        let (pic, _) = spin_disc::<2>(kind, Formulation::Irreducible, Transfer::Flip, 1.0, steps);
+        eprintln!("disc {kind:?}: FLIP ΔL/L {flip:+.3e}, PIC {pic:+.3e}");
+        // The two references the affine transfer is measured against: both lose, FLIP percents
+        // (bound: half the measured loss), PIC nearly all of it.
+        assert!(flip < -0.03, "FLIP {kind:?}: ΔL/L {flip}");
+        assert!(pic < -0.9, "PIC {kind:?}: ΔL/L {pic}");
+    }
+}
+
+#[test]
+fn the_affine_transfer_in_3d() {
+    // The disc between slip planes is uniform along z: the hexahedral run must be the
+    // quadrilateral run extruded (Newton stops at 1e-10 of the force scale in both: ~1e-8).
+    // Tetrahedra: the bound of the 2D test (transfers exact on simplices).
+    for formulation in [Formulation::Irreducible, Formulation::Mixed] {
+        let (q, _) = spin_disc::<2>(ElementKind::Quad4, formulation, Transfer::Apic, 0.0, 160);
+        let (hx, _) = spin_disc::<3>(ElementKind::Hex8, formulation, Transfer::Apic, 0.0, 160);
+        eprintln!("disc 3D {formulation:?}: ΔL/L Q4 {q:+.3e} H8 {hx:+.3e}");
+        assert!((q - hx).abs() < 1e-8, "H8 {hx} vs Q4 {q}");
+    }
+    let (t, _) = spin_disc::<3>(ElementKind::Tet4, Formulation::Mixed, Transfer::Apic, 0.0, 160);
+    eprintln!("disc 3D Mixed: ΔL/L T4 {t:+.3e}");
+    assert!(t.abs() < 1e-5, "T4 {t}");
 }

@@ -24,8 +24,11 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// The column in `formulation`, with the velocity transfer named after a '+' ("mixed+apic").
 fn case(formulation: &str) -> Case {
-    Case::from_str(CASE, Path::new("column.toml"), &[format!("solver.formulation={formulation}")]).unwrap()
+    let (formulation, transfer) = formulation.split_once('+').unwrap_or((formulation, "flip"));
+    let set = [format!("solver.formulation={formulation}"), format!("solver.transfer=\"{transfer}\"")];
+    Case::from_str(CASE, Path::new("column.toml"), &set).unwrap()
 }
 
 fn opts(dir: &Path, resume: bool, until: Option<f64>) -> RunOptions {
@@ -135,6 +138,12 @@ fn an_irreducible_run_stopped_three_times_is_the_same_run() {
 #[test]
 fn a_mixed_run_stopped_three_times_is_the_same_run() {
     resume_matrix("mixed");
+}
+
+#[test]
+fn an_affine_transfer_run_stopped_three_times_is_the_same_run() {
+    // The points' affine fields are part of the state: without them the resumed run differs.
+    resume_matrix("irreducible+apic");
 }
 
 #[test]

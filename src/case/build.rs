@@ -10,12 +10,12 @@ use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, MohrCoulomb, NeoHookean};
 use crate::math::dim::{AXES, side_names};
 use crate::measure::column::ColumnGeometry;
-use crate::model::Model;
+use crate::model::{Model, SideCondition};
 use crate::output::vtu::{ParticleField, SnapshotFormat};
 use crate::particles::generate::{BodyShape, Seed, seed_points};
 use crate::particles::{InitialVelocity, Particles};
 use crate::simulation::StepControl;
-use crate::step::{StepSettings, TimeScheme};
+use crate::step::{StepSettings, TimeScheme, Transfer};
 
 /// Time control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -204,7 +204,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         }
     };
     fits("grid.cell_size", &g.cell_size, 0.0)?;
-    let mesh = StructuredGrid { origin: gmin, cell: [g.cell_size; D], cells, kind, diagonal }.build();
+    let mut mesh = StructuredGrid { origin: gmin, cell: [g.cell_size; D], cells, kind, diagonal }.build();
+    let mut periodic = [false; D];
+    for (i, axis) in s.boundary.periodic.iter().enumerate() {
+        let key = format!("boundary.periodic[{i}]");
+        let k = AXES[..D].iter().position(|a| a == axis);
+        let k = k.ok_or_else(|| c.err(&key, axis, format!("is not an axis of this {D}D grid (one of {:?})", &AXES[..D])))?;
+        c.require(!periodic[k], &key, axis, "is named twice")?;
+        mesh.make_periodic(k).map_err(|m| c.err(&key, axis, m))?;
+        periodic[k] = true;
+    }
 
     // Materials.
     c.require(!s.materials.is_empty(), "materials", "{}", "define at least one material")?;
@@ -289,9 +298,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         "front" => b.front.unwrap_or_default(),
         _ => b.back.unwrap_or_default(),
     };
-    for &(lo, hi) in side_names(D) {
+    for (k, &(lo, hi)) in side_names(D).iter().enumerate() {
         for side in [lo, hi] {
             let cond = condition(side);
+            let message = format!("is a side of the periodic axis {}: it joins the other side and takes no condition", AXES[k]);
+            c.require(!periodic[k] || cond == SideCondition::Free, &format!("boundary.{side}"), cond, &message)?;
             model.constrain(side, cond).map_err(|m| c.err(format!("boundary.{side}"), cond, m))?;
         }
     }
@@ -349,6 +360,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Bodies.
     c.require(!s.bodies.is_empty(), "bodies", "[]", "define at least one body")?;
     let mut particles = Particles::default();
+    // Each point's initial velocity gradient (the affine transfer starts from it).
+    let mut gradients = Vec::new();
     let mut body_names: Vec<String> = Vec::new();
     let mut shapes: Vec<BodyShape<D>> = Vec::new();
     let mut body_material: Vec<Vec<usize>> = Vec::new();
@@ -465,6 +478,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let m = mi[*group as usize];
             particles.push(s.x, s.volume, model.materials[m].density, field.at(&s.x), m as u16, i as u16);
         }
+        gradients.resize(particles.len(), field.velocity_gradient());
         body_names.push(this);
         shapes.push(shape);
         body_material.push(mi);
@@ -486,6 +500,15 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     c.positive("solver.abs_tol", sv.abs_tol)?;
     c.require(sv.stabilization.is_finite() && sv.stabilization >= 0.0, "solver.stabilization", sv.stabilization, "must be ≥ 0")?;
     c.require((0.0..=1.0).contains(&sv.pic_fraction), "solver.pic_fraction", sv.pic_fraction, "must lie in [0, 1]")?;
+    c.require(
+        sv.transfer == Transfer::Flip || sv.pic_fraction == 0.0,
+        "solver.pic_fraction",
+        sv.pic_fraction,
+        "blends the grid velocity into the FLIP update; with solver.transfer = \"apic\" the points already take the grid's velocity",
+    )?;
+    if sv.transfer == Transfer::Apic {
+        particles.affine = gradients.iter().map(|&v| crate::particles::Affine { v, ..Default::default() }).collect();
+    }
     let scheme = match sv.time_scheme {
         SchemeName::Newmark => TimeScheme::Newmark,
         SchemeName::QuasiStatic => TimeScheme::QuasiStatic,
@@ -509,6 +532,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         ppp: sv.ppp,
         linear_solver: sv.linear_solver,
         reuse_tangent: sv.newton == NewtonName::Adaptive,
+        transfer: sv.transfer,
         pic_fraction: sv.pic_fraction,
         verbose: false,
     };

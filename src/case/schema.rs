@@ -7,7 +7,7 @@ use crate::linalg::LinearSolverKind;
 use crate::model::{SideCondition, TimeFunction};
 use crate::output::vtk_encoding::Compression;
 use crate::output::vtu::{GridField, ParticleField, Precision};
-use crate::step::{Formulation, PppIntegration, StepSettings};
+use crate::step::{Formulation, PppIntegration, StepSettings, Transfer};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -89,6 +89,9 @@ pub struct BoundarySpec {
     pub front: Option<SideCondition>,
     #[serde(default)]
     pub back: Option<SideCondition>,
+    /// Axes ("x", "y", "z") along which the grid is periodic: their two sides are one.
+    #[serde(default)]
+    pub periodic: Vec<String>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize, Default)]
@@ -482,6 +485,9 @@ pub struct SolverSpec {
     /// Where the PPP term is integrated: "element" (area) or "points".
     #[serde(default = "default_ppp")]
     pub ppp: PppIntegration,
+    /// Velocity transfer: "flip" (incremental) or "apic" (affine).
+    #[serde(default)]
+    pub transfer: Transfer,
     /// Share of the grid (PIC) velocity in the point velocity update, in [0, 1].
     #[serde(default)]
     pub pic_fraction: f64,

@@ -8,6 +8,7 @@
 
 pub mod element;
 pub mod locate;
+pub mod periodic;
 pub mod structured;
 
 pub use element::{ElementKind, Family, MAX_NODES, ReferenceElement, Shape};
@@ -30,6 +31,14 @@ pub struct Mesh<const D: usize> {
     pub kind: ElementKind,
     pub nodes: Vec<[f64; D]>,
     conn: Vec<u32>,
+    /// The connectivity whose nodes carry each corner's coordinates, where it differs from
+    /// `conn` (a periodic mesh: see [`periodic`]); empty otherwise.
+    geometry: Vec<u32>,
+    /// Each node's image, the node whose unknowns it shares (itself but on a periodic mesh's
+    /// far sides); empty when every node is its own.
+    images: Vec<u32>,
+    /// The period along each axis (a periodic mesh's length along it), or None.
+    pub periods: [Option<f64>; D],
     pub sides: Vec<Side<D>>,
     simplex: Vec<SimplexGeometry<D>>,
     locator: Locator<D>,
@@ -42,7 +51,18 @@ impl<const D: usize> Mesh<D> {
     /// order); point location by bins.
     pub fn from_elements(kind: ElementKind, nodes: Vec<[f64; D]>, conn: Vec<u32>, sides: Vec<Side<D>>) -> Self {
         assert_eq!(kind.dim(), D, "a {} mesh in {D} dimensions", kind.name());
-        let mut m = Self { kind, nodes, conn, sides, simplex: Vec::new(), locator: Locator::None, structured: None };
+        let mut m = Self {
+            kind,
+            nodes,
+            conn,
+            geometry: Vec::new(),
+            images: Vec::new(),
+            periods: [None; D],
+            sides,
+            simplex: Vec::new(),
+            locator: Locator::None,
+            structured: None,
+        };
         m.precompute();
         m.locator = Locator::bins(&m);
         m
@@ -73,11 +93,38 @@ impl<const D: usize> Mesh<D> {
         &self.conn
     }
 
+    /// The connectivity of the elements' corner positions: [`Self::connectivity`] but for a
+    /// periodic mesh, whose elements at the seam take their positions from the far side's
+    /// nodes (what a picture of the mesh draws).
+    pub fn geometric_connectivity(&self) -> &[u32] {
+        if self.geometry.is_empty() { &self.conn } else { &self.geometry }
+    }
+
+    /// The node whose unknowns node i shares: i itself, or on a periodic mesh's far side the
+    /// near side's node.
+    #[inline]
+    pub fn image(&self, i: usize) -> usize {
+        self.images.get(i).map_or(i, |&j| j as usize)
+    }
+
+    /// The nodes whose coordinates element e's corners have.
+    #[inline]
+    fn corner_nodes(&self, e: usize) -> &[u32] {
+        let nn = self.kind.nodes();
+        &self.geometric_connectivity()[e * nn..(e + 1) * nn]
+    }
+
+    /// Position of corner `a` of element e.
+    #[inline]
+    pub fn corner(&self, e: usize, a: usize) -> [f64; D] {
+        self.nodes[self.corner_nodes(e)[a] as usize]
+    }
+
     /// Corner coordinates of element e (the first `kind.nodes()` entries).
     #[inline]
     pub fn corners(&self, e: usize) -> [[f64; D]; MAX_NODES] {
         let mut c = [[0.0; D]; MAX_NODES];
-        for (a, &n) in self.element(e).iter().enumerate() {
+        for (a, &n) in self.corner_nodes(e).iter().enumerate() {
             c[a] = self.nodes[n as usize];
         }
         c
@@ -85,7 +132,7 @@ impl<const D: usize> Mesh<D> {
 
     /// Corner coordinates of element e.
     pub fn element_coords(&self, e: usize) -> Vec<[f64; D]> {
-        self.element(e).iter().map(|&n| self.nodes[n as usize]).collect()
+        self.corner_nodes(e).iter().map(|&n| self.nodes[n as usize]).collect()
     }
 
     /// Natural coordinates ξ of x in element e, if x lies in it (simplex: (λ₁, …, λ_D); cube:

@@ -123,8 +123,18 @@ impl<const D: usize> StructuredGrid<D> {
                 sides.push(Side { name: name.to_string(), nodes: ids, normal });
             }
         }
-        let mut m =
-            Mesh { kind: self.kind, nodes, conn, sides, simplex: Vec::new(), locator: Locator::Structured(self), structured: Some(self) };
+        let mut m = Mesh {
+            kind: self.kind,
+            nodes,
+            conn,
+            geometry: Vec::new(),
+            images: Vec::new(),
+            periods: [None; D],
+            sides,
+            simplex: Vec::new(),
+            locator: Locator::Structured(self),
+            structured: Some(self),
+        };
         m.precompute();
         m
     }

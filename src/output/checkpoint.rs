@@ -8,14 +8,15 @@
 //! counter it came to rest 0.004 s later; without Newton's force scale or the mixed pressures'
 //! warm start the iterates differ in the last bits and the flow amplifies them.
 //!
-//! Layout (little endian): magic `TALUSCK5`, stored length (u64), CRC-32 of the stored bytes
+//! Layout (little endian): magic `TALUSCK6`, stored length (u64), CRC-32 of the stored bytes
 //! (u64), payload length (u64), then the stored bytes: the payload, zlib-compressed at level 1
 //! (2.4 MB → 1.0 MB for the quick column's 7,200 points, in about 0.05 s). The payload: dimension D, case fingerprint, the simulation state, the progress, the
-//! particles (D-vectors as D f64, 3×3 tensors as 9 f64), the output index as JSON; every
+//! particles (D-vectors as D f64, 3×3 tensors as 9 f64), their affine fields (a count, 0 or
+//! one per point, then 2 D² f64 each), the output index as JSON; every
 //! variable-length part is length-prefixed. A flipped byte fails the checksum; a time or Δt that
 //! is not finite, a material or body index out of range fail the checks of the reader
-//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 4 checkpoints (the same payload,
-//! uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
+//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 5 checkpoints (no affine fields)
+//! and version 4 (the same, uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
 //! message saying so.
 
 use super::atomic::write_atomic;
@@ -26,8 +27,10 @@ use crate::simulation::{RunStats, SimulationState};
 use crate::step::{PhaseTimes, StepperState};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK5";
-/// The previous layout: no payload-length field, the payload stored uncompressed.
+const MAGIC: &[u8; 8] = b"TALUSCK6";
+/// The previous layout: no affine fields.
+const MAGIC_V5: &[u8; 8] = b"TALUSCK5";
+/// The one before: also no payload-length field, the payload stored uncompressed.
 const MAGIC_V4: &[u8; 8] = b"TALUSCK4";
 
 /// What the run driver keeps between snapshots.
@@ -220,12 +223,18 @@ fn write_particles<const D: usize>(w: &mut W, p: &Particles<D>) {
         w.f(p.mean_stress[i]);
         w.u(p.regime[i] as u64 | (p.material[i] as u64) << 8 | (p.body[i] as u64) << 24);
     }
+    w.u(p.affine.len() as u64);
+    for c in &p.affine {
+        for row in c.v.iter().chain(&c.a) {
+            row.iter().for_each(|&x| w.f(x));
+        }
+    }
 }
 
 /// Bytes per point in [`write_particles`].
 const POINT_BYTES: usize = 8 * (4 * 3 + 2 + 9 * 3 + 2 + 1);
 
-fn read_particles<const D: usize>(r: &mut R) -> Result<Particles<D>, String> {
+fn read_particles<const D: usize>(r: &mut R, with_affine: bool) -> Result<Particles<D>, String> {
     let n = r.len(POINT_BYTES - 8 * 4 * (3 - D))?;
     let mut p = Particles::default();
     for i in 0..n {
@@ -253,6 +262,21 @@ fn read_particles<const D: usize>(r: &mut R) -> Result<Particles<D>, String> {
         p.regime.push((tag & 0xff) as u8);
         p.material.push(((tag >> 8) & 0xffff) as u16);
         p.body.push(((tag >> 24) & 0xffff) as u16);
+    }
+    if with_affine {
+        let m = r.len(16 * D * D)?;
+        if m != 0 && m != n {
+            return Err(format!("holds affine fields for {m} of its {n} points"));
+        }
+        for _ in 0..m {
+            let mut c = crate::particles::Affine::<D>::default();
+            for row in c.v.iter_mut().chain(c.a.iter_mut()) {
+                for x in row.iter_mut() {
+                    *x = r.f()?;
+                }
+            }
+            p.affine.push(c);
+        }
     }
     Ok(p)
 }
@@ -297,7 +321,7 @@ pub fn read<const D: usize>(path: &Path) -> Result<Checkpoint<D>, String> {
 fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
     let mut r = R(bytes, 0);
     let magic = r.take(8).map_err(|_| "not a talus checkpoint (too short)")?;
-    if magic != MAGIC && magic != MAGIC_V4 {
+    if magic != MAGIC && magic != MAGIC_V5 && magic != MAGIC_V4 {
         return Err(if magic.starts_with(b"TALUSCK") {
             "a checkpoint of an earlier talus version, which did not keep the whole state of the run; \
              it cannot resume exactly: rerun without --resume"
@@ -306,7 +330,7 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
             "not a talus checkpoint".into()
         });
     }
-    let compressed = magic == MAGIC;
+    let (compressed, with_affine) = (magic != MAGIC_V4, magic == MAGIC);
     let len = r.u()? as usize;
     let crc = r.u()?;
     let payload_len = if compressed { r.u()? as usize } else { len };
@@ -347,7 +371,7 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
         return Err(format!("holds the time step {}", sim.dt));
     }
     let progress = read_progress(&mut r)?;
-    let particles = read_particles(&mut r)?;
+    let particles = read_particles(&mut r, with_affine)?;
     let output_state = String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "has an output index that is not UTF-8")?;
     if r.1 != payload.len() {
         return Err(format!("has {} bytes after its end", payload.len() - r.1));
@@ -389,12 +413,39 @@ mod tests {
     }
 
     #[test]
-    fn a_version_4_checkpoint_still_resumes() {
-        // Version 4: the same payload, stored uncompressed, without the payload-length field.
+    fn affine_fields_survive_the_round_trip() {
+        let mut ck = sample();
+        let mut c = crate::particles::Affine::<3>::default();
+        c.v[0][1] = -2.0;
+        c.a[2][0] = 0.5;
+        ck.particles.affine = vec![c, Default::default()];
+        assert_eq!(parse::<3>(&bytes(&ck)).unwrap(), ck);
+    }
+
+    #[test]
+    fn version_5_and_4_checkpoints_still_resume() {
+        // Version 5: the payload without the affine fields' count (the 8 bytes before the
+        // output index, which is "{}": 8 + 2 bytes). Version 4: that payload stored
+        // uncompressed, without the payload-length field.
         use std::io::Read;
-        let v5 = bytes(&sample());
+        let v6 = bytes(&sample());
         let mut payload = Vec::new();
-        flate2::read::ZlibDecoder::new(&v5[32..]).read_to_end(&mut payload).unwrap();
+        flate2::read::ZlibDecoder::new(&v6[32..]).read_to_end(&mut payload).unwrap();
+        let n = payload.len();
+        assert_eq!(payload[n - 18..n - 10], [0u8; 8], "the affine count is not where expected");
+        payload.drain(n - 18..n - 10);
+        let stored = {
+            use std::io::Write;
+            let mut e = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::new(1));
+            e.write_all(&payload).unwrap();
+            e.finish().unwrap()
+        };
+        let mut v5 = MAGIC_V5.to_vec();
+        v5.extend_from_slice(&(stored.len() as u64).to_le_bytes());
+        v5.extend_from_slice(&(crc32fast::hash(&stored) as u64).to_le_bytes());
+        v5.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        v5.extend_from_slice(&stored);
+        assert_eq!(parse::<3>(&v5).unwrap(), sample());
         let mut v4 = MAGIC_V4.to_vec();
         v4.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         v4.extend_from_slice(&(crc32fast::hash(&payload) as u64).to_le_bytes());

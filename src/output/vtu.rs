@@ -206,7 +206,7 @@ pub fn write_grid<const D: usize>(
     let cell_type = mesh.kind.vtk_cell();
     let cells = Cells {
         cell_verts: VertexNumbers::XML {
-            connectivity: mesh.connectivity().iter().map(|&c| c as u64).collect(),
+            connectivity: mesh.geometric_connectivity().iter().map(|&c| c as u64).collect(),
             offsets: (1..=ne).map(|e| e * nn).collect(),
         },
         types: vec![cell_type; ne as usize],
@@ -217,6 +217,12 @@ pub fn write_grid<const D: usize>(
     let mut point = vec![Attribute::scalars("fixity", 1).with_data(fixity)];
     let time = snapshot.as_ref().map(|(t, _)| *t);
     if let Some((_, f)) = snapshot {
+        // A periodic mesh's far nodes show their images' values (they share the unknowns).
+        let mass: Vec<f64> = (0..mesh.n_nodes()).map(|i| f.mass[mesh.image(i)]).collect();
+        let velocity: Vec<[f64; D]> = (0..mesh.n_nodes()).map(|i| f.velocity[mesh.image(i)]).collect();
+        let active: Vec<bool> = (0..mesh.n_nodes()).map(|i| f.active[mesh.image(i)]).collect();
+        let pressure: Option<Vec<f64>> = f.pressure.map(|p| (0..mesh.n_nodes()).map(|i| p[mesh.image(i)]).collect());
+        let f = GridFields { mass: &mass, velocity: &velocity, active: &active, pressure: pressure.as_deref() };
         for field in &format.grid_fields {
             match field {
                 GridField::Mass => point.push(Attribute::scalars("mass", 1).with_data(fl(f.mass.to_vec()))),

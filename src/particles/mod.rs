@@ -4,6 +4,8 @@
 //! (D-vectors), deformation gradient F (3×3; plane strain in 2D), the constitutive history (bᵉ, ε_p), the Cauchy
 //! stress, the Kirchhoff mean stress π (the mixed formulation's pressure variable), the branch of
 //! its last stress update, and its material and body ids. The current volume is V = det F · V₀.
+//! Under the affine transfer each point also carries the gradients of its velocity and
+//! acceleration fields ([`Affine`]; see [`crate::step::transfer`]).
 
 pub mod generate;
 pub mod geostatic;
@@ -30,6 +32,23 @@ pub struct Particles<const D: usize> {
     pub regime: Vec<u8>,
     pub material: Vec<u16>,
     pub body: Vec<u16>,
+    /// The affine parts of the points' velocity and acceleration: one per point under the
+    /// affine transfer, empty otherwise.
+    pub affine: Vec<Affine<D>>,
+}
+
+/// A point's velocity and acceleration gradients C_v = ∂v/∂x, C_a = ∂a/∂x (row i, column j:
+/// ∂v_i/∂x_j): near the point, v(x) = v_p + C_v (x − x_p).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Affine<const D: usize> {
+    pub v: [[f64; D]; D],
+    pub a: [[f64; D]; D],
+}
+
+impl<const D: usize> Default for Affine<D> {
+    fn default() -> Self {
+        Self { v: [[0.0; D]; D], a: [[0.0; D]; D] }
+    }
 }
 
 impl<const D: usize> Default for Particles<D> {
@@ -48,6 +67,7 @@ impl<const D: usize> Default for Particles<D> {
             regime: Vec::new(),
             material: Vec::new(),
             body: Vec::new(),
+            affine: Vec::new(),
         }
     }
 }
@@ -112,16 +132,14 @@ pub struct InitialVelocity<const D: usize> {
 
 impl<const D: usize> InitialVelocity<D> {
     pub fn at(&self, x: &[f64; D]) -> [f64; D] {
-        let mut r = [0.0; 3];
-        for k in 0..D {
-            r[k] = x[k] - self.centre[k];
-        }
+        let g = self.velocity_gradient();
+        std::array::from_fn(|i| self.uniform[i] + (0..D).map(|j| g[i][j] * (x[j] - self.centre[j])).sum::<f64>())
+    }
+
+    /// ∂v/∂x, uniform: the spin's skew tensor [ω]ₓ (in 2D ω × r = ω (−r_y, r_x)) plus L.
+    pub fn velocity_gradient(&self) -> [[f64; D]; D] {
         let w = self.angular;
-        let spin = if D == 2 {
-            [-w[2] * r[1], w[2] * r[0], 0.0]
-        } else {
-            [w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]]
-        };
-        std::array::from_fn(|i| self.uniform[i] + spin[i] + (0..D).map(|j| self.gradient[i][j] * r[j]).sum::<f64>())
+        let spin = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
+        std::array::from_fn(|i| std::array::from_fn(|j| spin[i][j] + self.gradient[i][j]))
     }
 }

@@ -9,10 +9,13 @@
 //! part of the point velocities that the grid cannot represent (the null space of P2G): in a
 //! deposit at rest the grid velocity vanishes while that part survives, undamped. An optional
 //! share λ of the grid velocity, v_p = (1 − λ) v_FLIP + λ Σ N_I v_I,n+1 (`solver.pic_fraction`),
-//! removes it at the price of a little dissipation of the resolved motion. The grid then returns
-//! to its initial position (nothing to do: the mesh is never moved).
+//! removes it at the price of a little dissipation of the resolved motion. Under the affine
+//! transfer ([`super::transfer`]) the point takes the grid's velocity, v_p = Σ N_I v_I,n+1, and
+//! its gradient (set by the caller). The grid then returns to its initial position (nothing to
+//! do: the mesh is never moved).
 
 use super::locate::Located;
+use super::settings::Transfer;
 use super::time_scheme::Integrator;
 use crate::formulation::{PointInput, trial_point};
 use crate::grid::MAX_NODES;
@@ -34,6 +37,7 @@ pub fn g2p<const D: usize>(
     pi: Option<&[f64]>,
     a_nodal: &[[f64; D]],
     v_nodal: &[[f64; D]],
+    transfer: Transfer,
     pic: f64,
     integ: &Integrator,
 ) {
@@ -69,9 +73,13 @@ pub fn g2p<const D: usize>(
             for c in 0..D {
                 x[c] += d[c];
                 u[c] += d[c];
-                v[c] = (1.0 - pic) * integ.velocity(v[c], acc_p[c], acc[c]) + pic * vg[c];
+                v[c] = match transfer {
+                    Transfer::Flip => (1.0 - pic) * integ.velocity(v[c], acc_p[c], acc[c]) + pic * vg[c],
+                    Transfer::Apic => vg[c],
+                };
                 acc_p[c] = if integ.dynamic { acc[c] } else { 0.0 };
             }
+            mesh.wrap(x);
             let f_new = t.f_inc * *f;
             *f = f_new;
             let be_trial = push(&t.f_inc, &h.be);

@@ -18,8 +18,9 @@ pub mod newton;
 pub mod p2g;
 pub mod settings;
 pub mod time_scheme;
+pub mod transfer;
 
-pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme};
+pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme, Transfer};
 
 use crate::linalg::{DofMap, LinearSolver, Pattern, Scatter, make_solver};
 use crate::material::ConstitutiveLaw;
@@ -304,6 +305,12 @@ impl<const D: usize> Stepper<D> {
         let mesh = &model.mesh;
         let mixed = self.settings.formulation == Formulation::Mixed;
         let mut times = PhaseTimes::default();
+        // The points carry affine fields under the affine transfer, none otherwise (a point
+        // without them starts with uniform fields).
+        match self.settings.transfer {
+            Transfer::Apic => particles.affine.resize(particles.len(), Default::default()),
+            Transfer::Flip => particles.affine.clear(),
+        }
 
         let clock = Instant::now();
         locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| StepError::OutsideGrid {
@@ -476,9 +483,17 @@ impl<const D: usize> Stepper<D> {
             mixed.then_some(&self.pi[..]),
             &self.a_new,
             &self.v_new,
+            self.settings.transfer,
             self.settings.pic_fraction,
             &integ,
         );
+        if self.settings.transfer == Transfer::Apic {
+            if integ.dynamic {
+                transfer::update_affine(mesh, &self.located, &self.du, &self.v_new, &mut particles.affine);
+            } else {
+                particles.affine.fill(Default::default());
+            }
+        }
         times.g2p = clock.elapsed().as_secs_f64();
 
         Ok(StepReport {

@@ -8,6 +8,9 @@
 //! with f_p the force of a surface load a point carries (none: `point_forces` is empty).
 //! ```
 //!
+//! Under the affine transfer a point's velocity and acceleration at node I are those of its
+//! affine fields, v_p + C_v,p (x_I − x_p) and a_p + C_a,p (x_I − x_p) ([`super::transfer`]).
+//!
 //! Prescribed components get their prescribed velocity (zero on the grid's sides, the body's
 //! on the nodes of a rigid body) and zero acceleration. A node is active when it belongs to an
 //! element holding points and carries more than a round-off share of mass; only active nodes have
@@ -19,6 +22,7 @@
 //! threads.
 
 use super::locate::Located;
+use super::transfer::apply;
 use crate::grid::Mesh;
 use crate::model::Constraints;
 use crate::particles::Particles;
@@ -98,9 +102,20 @@ pub fn p2g<const D: usize>(
                     let w = n * particles.mass[p];
                     *mass += w;
                     *pi += w * particles.mean_stress[p];
+                    let (mut vp, mut ap) = (particles.v[p], particles.a[p]);
+                    if let Some(aff) = particles.affine.get(p) {
+                        // The corner's own position: across a periodic seam, not its node's image.
+                        let xi = mesh.corner(located.active[k] as usize, a as usize);
+                        let r: [f64; D] = std::array::from_fn(|c| xi[c] - particles.x[p][c]);
+                        let (dv, da) = (apply(&aff.v, &r), apply(&aff.a, &r));
+                        for c in 0..D {
+                            vp[c] += dv[c];
+                            ap[c] += da[c];
+                        }
+                    }
                     for c in 0..D {
-                        v[c] += w * particles.v[p][c];
-                        acc[c] += w * particles.a[p][c];
+                        v[c] += w * vp[c];
+                        acc[c] += w * ap[c];
                         f_ext[c] += w * gravity[c];
                     }
                     if let Some(f) = point_forces.get(p) {

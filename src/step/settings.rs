@@ -34,6 +34,18 @@ pub enum PppIntegration {
     Points,
 }
 
+/// How velocities pass between points and grid (see [`super::transfer`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Transfer {
+    /// The incremental update v_p += Δt ((1 − γ) a_p + γ Σ N a_I), optionally blended with a
+    /// share of the grid velocity (`pic_fraction`).
+    #[default]
+    Flip,
+    /// The affine transfer: the grid's velocity and acceleration with their gradients.
+    Apic,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepSettings {
     pub formulation: Formulation,
@@ -50,6 +62,7 @@ pub struct StepSettings {
     pub linear_solver: LinearSolverKind,
     /// Reuse the factored tangent while Newton converges fast (see [`super::newton`]).
     pub reuse_tangent: bool,
+    pub transfer: Transfer,
     /// Share λ of the grid (PIC) velocity in the point velocity update, v = (1 − λ) v_FLIP + λ v_PIC
     /// (see [`super::g2p`]); 0 is the incremental update of docs/theory.md §1.5.
     pub pic_fraction: f64,
@@ -69,6 +82,7 @@ impl Default for StepSettings {
             ppp: PppIntegration::Element,
             linear_solver: LinearSolverKind::Auto,
             reuse_tangent: true,
+            transfer: Transfer::Flip,
             pic_fraction: 0.0,
             verbose: false,
         }
