@@ -179,30 +179,6 @@ fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).position(|w| w == needle)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Two triangles in group 1 ("soil") and one quad in group 2 (unnamed), with a sparse node
-    /// numbering, written by hand in the 4.1 ASCII layout.
-    const SMALL: &str = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n2 1 \"soil\"\n$EndPhysicalNames\n\
-$Entities\n0 0 2 0\n1 0 0 0 1 1 0 1 1 0\n2 1 0 0 2 1 0 1 2 0\n$EndEntities\n\
-$Nodes\n2 6 1 20\n2 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 0 2\n10\n20\n2 0 0\n2 1 0\n$EndNodes\n\
-$Elements\n2 3 1 3\n2 1 2 2\n1 1 2 3\n2 1 3 4\n2 2 3 1\n3 2 10 20 3\n$EndElements\n";
-
-    #[test]
-    fn reads_cells_groups_and_names() {
-        let m = parse(SMALL.as_bytes(), 2).unwrap();
-        assert_eq!(m.cells.len(), 3);
-        assert_eq!(m.cells[0].kind, CellKind::Triangle);
-        assert_eq!(m.cells[0].nodes, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
-        assert_eq!(m.cells[2].kind, CellKind::Quad);
-        assert_eq!(m.cells[2].nodes, vec![[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [1.0, 1.0, 0.0]]);
-        assert_eq!(m.groups(2), vec![(1, Some("soil".to_string())), (2, None)]);
-        assert!(parse(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", 2).is_err());
-    }
-}
-
 /// A Gmsh `.msh` 4.1 ASCII file of one physical group `name` (tag 1) of dimension `dim`: the
 /// nodes by id and the elements by kind and node ids (the importers' way of handing a body mesh
 /// to a case).
@@ -253,4 +229,28 @@ pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, el
     }
     let _ = writeln!(s, "$EndElements");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two triangles in group 1 ("soil") and one quad in group 2 (unnamed), with a sparse node
+    /// numbering, written by hand in the 4.1 ASCII layout.
+    const SMALL: &str = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n2 1 \"soil\"\n$EndPhysicalNames\n\
+$Entities\n0 0 2 0\n1 0 0 0 1 1 0 1 1 0\n2 1 0 0 2 1 0 1 2 0\n$EndEntities\n\
+$Nodes\n2 6 1 20\n2 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 2 0 2\n10\n20\n2 0 0\n2 1 0\n$EndNodes\n\
+$Elements\n2 3 1 3\n2 1 2 2\n1 1 2 3\n2 1 3 4\n2 2 3 1\n3 2 10 20 3\n$EndElements\n";
+
+    #[test]
+    fn reads_cells_groups_and_names() {
+        let m = parse(SMALL.as_bytes(), 2).unwrap();
+        assert_eq!(m.cells.len(), 3);
+        assert_eq!(m.cells[0].kind, CellKind::Triangle);
+        assert_eq!(m.cells[0].nodes, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
+        assert_eq!(m.cells[2].kind, CellKind::Quad);
+        assert_eq!(m.cells[2].nodes, vec![[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [1.0, 1.0, 0.0]]);
+        assert_eq!(m.groups(2), vec![(1, Some("soil".to_string())), (2, None)]);
+        assert!(parse(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", 2).is_err());
+    }
 }

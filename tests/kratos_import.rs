@@ -166,7 +166,7 @@ fn what_does_not_translate_is_named() {
 #[test]
 fn the_command_writes_the_case_and_says_what_it_approximated() {
     // The explicit variant of the Kratos case: talus runs it implicitly, and says so.
-    let dir = scratch("cli", &|file: &str, t: String| {
+    let dir = scratch("cli", |file: &str, t: String| {
         if file == "ProjectParameters.json" {
             t.replace("\"time_integration_method\": \"implicit\"", "\"time_integration_method\": \"explicit\"")
         } else {

@@ -107,10 +107,12 @@ impl Hexagon {
         let apex = self.apex();
         let below_apex = |s: &Vec3| (s[0] + s[1] + s[2]) / 3.0 <= apex + tol;
         let face = self.solve(sigma_tr, d, &[(0, 2)]);
-        if let Some(r) = &face {
-            if r.sigma[0] + tol >= r.sigma[1] && r.sigma[1] + tol >= r.sigma[2] && below_apex(&r.sigma) {
-                return PrincipalReturn { branch: Branch::Face, ..*r };
-            }
+        if let Some(r) = &face
+            && r.sigma[0] + tol >= r.sigma[1]
+            && r.sigma[1] + tol >= r.sigma[2]
+            && below_apex(&r.sigma)
+        {
+            return PrincipalReturn { branch: Branch::Face, ..*r };
         }
         let second = match &face {
             Some(r) if r.sigma[1] > r.sigma[0] => (1, 2),
