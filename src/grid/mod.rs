@@ -51,6 +51,14 @@ impl<const D: usize> Mesh<D> {
     /// order); point location by bins.
     pub fn from_elements(kind: ElementKind, nodes: Vec<[f64; D]>, conn: Vec<u32>, sides: Vec<Side<D>>) -> Self {
         assert_eq!(kind.dim(), D, "a {} mesh in {D} dimensions", kind.name());
+        let mut m = Self::with(kind, nodes, conn, sides, None);
+        m.locator = Locator::bins(&m);
+        m
+    }
+
+    /// A mesh of these parts, not periodic, its simplices' geometry computed; located by the
+    /// structured index when `structured` is given (else the caller sets the locator).
+    fn with(kind: ElementKind, nodes: Vec<[f64; D]>, conn: Vec<u32>, sides: Vec<Side<D>>, structured: Option<StructuredGrid<D>>) -> Self {
         let mut m = Self {
             kind,
             nodes,
@@ -60,11 +68,10 @@ impl<const D: usize> Mesh<D> {
             periods: [None; D],
             sides,
             simplex: Vec::new(),
-            locator: Locator::None,
-            structured: None,
+            locator: structured.map_or(Locator::None, Locator::Structured),
+            structured,
         };
         m.precompute();
-        m.locator = Locator::bins(&m);
         m
     }
 

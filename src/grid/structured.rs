@@ -20,7 +20,7 @@
 //! Sides: in 2D `left`, `right` (x), `bottom`, `top` (y); in 3D `left`, `right` (x), `front`,
 //! `back` (y), `bottom`, `top` (z).
 
-use super::{ElementKind, Family, Mesh, Side, locate::Locator};
+use super::{ElementKind, Family, Mesh, Side};
 use crate::math::dim::side_names;
 
 /// How a square or cube cell is split into simplices.
@@ -123,20 +123,7 @@ impl<const D: usize> StructuredGrid<D> {
                 sides.push(Side { name: name.to_string(), nodes: ids, normal });
             }
         }
-        let mut m = Mesh {
-            kind: self.kind,
-            nodes,
-            conn,
-            geometry: Vec::new(),
-            images: Vec::new(),
-            periods: [None; D],
-            sides,
-            simplex: Vec::new(),
-            locator: Locator::Structured(self),
-            structured: Some(self),
-        };
-        m.precompute();
-        m
+        Mesh::with(self.kind, nodes, conn, sides, Some(self))
     }
 
     /// Multi-index of a flat id with extents `n(k)` (first axis fastest).

@@ -218,11 +218,17 @@ pub fn write_grid<const D: usize>(
     let time = snapshot.as_ref().map(|(t, _)| *t);
     if let Some((_, f)) = snapshot {
         // A periodic mesh's far nodes show their images' values (they share the unknowns).
-        let mass: Vec<f64> = (0..mesh.n_nodes()).map(|i| f.mass[mesh.image(i)]).collect();
-        let velocity: Vec<[f64; D]> = (0..mesh.n_nodes()).map(|i| f.velocity[mesh.image(i)]).collect();
-        let active: Vec<bool> = (0..mesh.n_nodes()).map(|i| f.active[mesh.image(i)]).collect();
-        let pressure: Option<Vec<f64>> = f.pressure.map(|p| (0..mesh.n_nodes()).map(|i| p[mesh.image(i)]).collect());
-        let f = GridFields { mass: &mass, velocity: &velocity, active: &active, pressure: pressure.as_deref() };
+        let image = |i: usize| mesh.image(i);
+        let (mass, velocity, active, pressure);
+        let f = if mesh.periods.iter().any(Option::is_some) {
+            mass = (0..mesh.n_nodes()).map(|i| f.mass[image(i)]).collect::<Vec<_>>();
+            velocity = (0..mesh.n_nodes()).map(|i| f.velocity[image(i)]).collect::<Vec<_>>();
+            active = (0..mesh.n_nodes()).map(|i| f.active[image(i)]).collect::<Vec<_>>();
+            pressure = f.pressure.map(|p| (0..mesh.n_nodes()).map(|i| p[image(i)]).collect::<Vec<_>>());
+            GridFields { mass: &mass, velocity: &velocity, active: &active, pressure: pressure.as_deref() }
+        } else {
+            f
+        };
         for field in &format.grid_fields {
             match field {
                 GridField::Mass => point.push(Attribute::scalars("mass", 1).with_data(fl(f.mass.to_vec()))),
