@@ -360,8 +360,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Bodies.
     c.require(!s.bodies.is_empty(), "bodies", "[]", "define at least one body")?;
     let mut particles = Particles::default();
-    // Each point's initial velocity gradient (the affine transfer starts from it).
-    let mut gradients = Vec::new();
+    // Each body's initial velocity field (the affine transfer starts from its gradient).
+    let mut fields = Vec::new();
     let mut body_names: Vec<String> = Vec::new();
     let mut shapes: Vec<BodyShape<D>> = Vec::new();
     let mut body_material: Vec<Vec<usize>> = Vec::new();
@@ -478,7 +478,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let m = mi[*group as usize];
             particles.push(s.x, s.volume, model.materials[m].density, field.at(&s.x), m as u16, i as u16);
         }
-        gradients.resize(particles.len(), field.velocity_gradient());
+        fields.push(field);
         body_names.push(this);
         shapes.push(shape);
         body_material.push(mi);
@@ -507,7 +507,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         "blends the grid velocity into the FLIP update; with solver.transfer = \"apic\" the points already take the grid's velocity",
     )?;
     if sv.transfer == Transfer::Apic {
-        particles.affine = gradients.iter().map(|&v| crate::particles::Affine { v, ..Default::default() }).collect();
+        let gradient = |b: u16| fields[b as usize].velocity_gradient();
+        particles.affine = particles.body.iter().map(|&b| crate::particles::Affine { v: gradient(b), ..Default::default() }).collect();
     }
     let scheme = match sv.time_scheme {
         SchemeName::Newmark => TimeScheme::Newmark,

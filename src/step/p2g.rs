@@ -96,6 +96,9 @@ pub fn p2g<const D: usize>(
         |(i, (mass, pi, v, acc, f_ext))| {
             for &(k, a) in &incident[start[i] as usize..start[i + 1] as usize] {
                 let k = k as usize;
+                // The corner's own position (across a periodic seam, not its node's image), for
+                // the affine fields: the same for every point of the element.
+                let corner = mesh.corner(located.active[k] as usize, a as usize);
                 for &p in &located.order[located.start[k] as usize..located.start[k + 1] as usize] {
                     let p = p as usize;
                     let n = mesh.value(a as usize, &located.xi[p]);
@@ -104,9 +107,7 @@ pub fn p2g<const D: usize>(
                     *pi += w * particles.mean_stress[p];
                     let (mut vp, mut ap) = (particles.v[p], particles.a[p]);
                     if let Some(aff) = particles.affine.get(p) {
-                        // The corner's own position: across a periodic seam, not its node's image.
-                        let xi = mesh.corner(located.active[k] as usize, a as usize);
-                        let r: [f64; D] = std::array::from_fn(|c| xi[c] - particles.x[p][c]);
+                        let r: [f64; D] = std::array::from_fn(|c| corner[c] - particles.x[p][c]);
                         let (dv, da) = (apply(&aff.v, &r), apply(&aff.a, &r));
                         for c in 0..D {
                             vp[c] += dv[c];
