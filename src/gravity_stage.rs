@@ -66,7 +66,7 @@ pub fn settle<const D: usize>(
 ) -> Result<StageReport, RunError> {
     let n = steps as f64;
     let settings = StepSettings { scheme: TimeScheme::QuasiStatic, ..*settings };
-    let control = StepControl { dt: 1.0, max_step_cuts };
+    let control = StepControl::fixed(1.0, max_step_cuts);
     let mut sim = Simulation::new(stage_model(model, n), std::mem::take(particles), settings, control);
     let result = sim.advance_to(n, obs);
     *particles = std::mem::take(&mut sim.particles);

@@ -197,8 +197,8 @@ impl StepObserver for Bar {
         let rate = (sim.steps - self.steps0) as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
         let t_dimless = self.dimensionless_rate.map(|k| format!(" T = {:.3}", k * sim.time)).unwrap_or_default();
         self.bar.set_message(format!(
-            "t = {:.4e}/{:.3e} s{t_dimless} | step {} | {} it | {:.1} steps/s",
-            sim.time, self.end, sim.steps, r.newton.iterations, rate
+            "t = {:.4e}/{:.3e} s{t_dimless} | step {} | dt {:.2e} s | {} it | {:.1} steps/s",
+            sim.time, self.end, sim.steps, r.dt, r.newton.iterations, rate
         ));
     }
     fn step_cut(&mut self, sim: &Status, dt: f64, e: &StepError) {
@@ -498,12 +498,18 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         TimeScheme::Bossak { alpha_m } => format!("Bossak, alpha_m = {alpha_m}"),
         TimeScheme::QuasiStatic => "quasi-static".to_string(),
     };
-    println!(
-        "  solver     {formulation}, {scheme}, dt = {:e} s to {:e} s ({} steps at most)",
-        b.control.dt,
-        b.control.end_time,
-        thousands((b.control.end_time / b.control.dt).ceil() as usize)
-    );
+    match b.control.adaptive {
+        None => println!(
+            "  solver     {formulation}, {scheme}, dt = {:e} s to {:e} s ({} steps at most)",
+            b.control.dt,
+            b.control.end_time,
+            thousands((b.control.end_time / b.control.dt).ceil() as usize)
+        ),
+        Some(a) => println!(
+            "  solver     {formulation}, {scheme}, dt = auto (from {:e} s, within [{:e}, {:e}] s, local error ≤ {:e} of the motion + {:e} of a cell) to {:e} s",
+            b.control.dt, a.min, a.max, a.tolerance, a.abs_tolerance, b.control.end_time
+        ),
+    }
     println!("  unknowns   {} at the start ({} per active node)", thousands(b.initial_unknowns()), b.unknowns_per_node());
     let need = b.memory_estimate();
     let free_mem = footprint::available().map(|f| format!(" of the {} free", footprint::human(f))).unwrap_or_default();

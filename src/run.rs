@@ -111,6 +111,11 @@ pub struct Summary {
     pub newton_iterations: u64,
     pub mean_iterations_per_step: f64,
     pub step_cuts: u64,
+    /// Converged steps the error control rejected (adaptive Δt).
+    pub rejected_steps: u64,
+    /// The shortest and longest step taken (s; steps shortened to land on an output time
+    /// included).
+    pub dt_taken: [f64; 2],
     pub threads: usize,
     pub phase_seconds: crate::step::PhaseTimes,
     pub mass: f64,
@@ -312,6 +317,8 @@ fn summary<const D: usize>(
         newton_iterations: sim.stats.newton_iterations,
         mean_iterations_per_step: if sim.steps > 0 { sim.stats.newton_iterations as f64 / sim.steps as f64 } else { 0.0 },
         step_cuts: sim.stats.step_cuts,
+        rejected_steps: sim.stats.rejected_steps,
+        dt_taken: sim.log.iter().filter(|r| r.accepted).fold([f64::INFINITY, 0.0], |[lo, hi], r| [lo.min(r.dt), hi.max(r.dt)]),
         threads: rayon::current_num_threads(),
         phase_seconds: sim.stats.times,
         mass: sim.particles.total_mass(),
@@ -402,6 +409,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         ck.check(run.sim.model.materials.len(), case.spec.bodies.len()).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
         run.sim.particles = ck.particles;
         run.sim.restore(ck.sim).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        run.sim.log = crate::output::steps::read(&out.path("steps.csv"), run.sim.time).map_err(anyhow::Error::msg)?;
         out.index = serde_json::from_str::<OutputIndex>(&ck.output_state).with_context(|| format!("{shown}: reading its output index"))?;
         out.truncate_after(run.sim.time);
         state = ck.progress;
@@ -441,6 +449,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         if let Err(e) = run.sim.advance(target, halt, progress) {
             let msg = e.to_string();
             progress.message(&format!("stopping: {msg}"));
+            crate::output::steps::write(&out.path("steps.csv"), &run.sim.log).context("writing steps.csv")?;
             out.write_json("summary.json", &summary(case, &run, &e0, wall(), false, Some(msg.clone()), None))?;
             bail!("{}: {msg} (outputs up to t = {:.6e} s are in {})", case.file(), run.sim.time, opts.out_dir.display());
         }
@@ -468,6 +477,8 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         }
         state.finished = state.rest_time.is_some() || run.at_end();
         state.wall_seconds = wall();
+        // Before the checkpoint: a run resumed from it reads the log back.
+        crate::output::steps::write(&out.path("steps.csv"), &run.sim.log).context("writing steps.csv")?;
         if run.control.checkpoint {
             let index = serde_json::to_string(&out.index)?;
             checkpoint::write(&ck_path, case.fingerprint(), &run.sim.state(), &state, &run.sim.particles, &index)

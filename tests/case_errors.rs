@@ -67,6 +67,11 @@ fn bad_values_name_key_and_value() {
     expect(&["bodies.0.material=\"snd\""], &["bodies[0].material", "snd", "sand"]);
     expect(&["bodies.0.points_per_cell=5"], &["bodies[0].points_per_cell", "5"]);
     expect(&["output.every=-1.0"], &["output.every", "-1.0"]);
+    expect(&["solver.adaptive.tolerance=1e-3"], &["solver.adaptive", "only with solver.dt = \"auto\""]);
+    expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerance=-1e-3"], &["solver.adaptive.tolerance", "-0.001", "positive"]);
+    expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.min=2e-3"], &["solver.adaptive.min", "0.002", "exceeds"]);
+    expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.max=1e-4"], &["solver.adaptive.max", "0.0001", "below"]);
+    expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerence=1e-3"], &["solver.adaptive", "unknown field `tolerence`"]);
     expect(&["solver.transfer=\"apic\"", "solver.pic_fraction=0.1"], &["solver.pic_fraction", "0.1", "apic"]);
     expect(&["solver.transfer=\"affine\""], &["solver.transfer", "affine"]);
     expect(&["boundary.periodic=[\"w\"]"], &["boundary.periodic[0]", "w", "not an axis"]);
@@ -102,7 +107,7 @@ fn unknown_keys_and_types_name_the_path() {
     expect(&["solver.dtt=1e-4"], &["solver", "unknown field `dtt`"]);
     expect(&["materials.sand.frction_angle=30.0"], &["materials.sand", "frction_angle"]);
     expect(&["solver.formulation=\"mixd\""], &["solver.formulation", "mixd"]);
-    expect(&["solver.dt=\"fast\""], &["solver.dt"]);
+    expect(&["solver.dt=\"fast\""], &["solver.dt", "fast", "\"auto\""]);
     expect(&["grid.min=[0.0]"], &["grid.min"]);
     expect(&["nosuch.key=1"], &["unknown field `nosuch`"]);
 }

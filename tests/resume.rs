@@ -24,10 +24,15 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-/// The column in `formulation`, with the velocity transfer named after a '+' ("mixed+apic").
+/// The column in `formulation`, with the velocity transfer named after a '+' ("mixed+apic") and
+/// an adaptive step after an '@' ("irreducible@auto").
 fn case(formulation: &str) -> Case {
+    let (formulation, dt) = formulation.split_once('@').unwrap_or((formulation, ""));
     let (formulation, transfer) = formulation.split_once('+').unwrap_or((formulation, "flip"));
-    let set = [format!("solver.formulation={formulation}"), format!("solver.transfer=\"{transfer}\"")];
+    let mut set = vec![format!("solver.formulation={formulation}"), format!("solver.transfer=\"{transfer}\"")];
+    if dt == "auto" {
+        set.push("solver.dt=\"auto\"".into());
+    }
     Case::from_str(CASE, Path::new("column.toml"), &set).unwrap()
 }
 
@@ -105,7 +110,9 @@ fn resume_matrix(formulation: &str) {
     let mut cuts = Cuts::default();
     let s = run(&case(formulation), &opts(&whole, false, None), &mut cuts).unwrap();
     let rest = s.column.as_ref().unwrap().rest_time.expect("the column comes to rest");
-    assert!(s.finished && s.step_cuts >= 10, "{formulation}: {} cuts", s.step_cuts);
+    // Adaptive steps cut less: they shrink before Newton fails.
+    let cuts_expected = if formulation.ends_with("@auto") { 2 } else { 10 };
+    assert!(s.finished && s.step_cuts >= cuts_expected, "{formulation}: {} cuts", s.step_cuts);
     // Stops: just after a cut in the middle of the run (the halved step ends past it), on a
     // snapshot, and between the first quiet snapshot and the rest it confirms.
     let cut = cuts.0[cuts.0.len() / 2];
@@ -144,6 +151,12 @@ fn a_mixed_run_stopped_three_times_is_the_same_run() {
 fn an_affine_transfer_run_stopped_three_times_is_the_same_run() {
     // The points' affine fields are part of the state: without them the resumed run differs.
     resume_matrix("irreducible+apic");
+}
+
+#[test]
+fn an_adaptive_step_run_stopped_three_times_is_the_same_run() {
+    // The step sizes, their log (steps.csv) and the rejections continue as if never stopped.
+    resume_matrix("irreducible@auto");
 }
 
 #[test]

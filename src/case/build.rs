@@ -20,7 +20,10 @@ use crate::step::{StepSettings, TimeScheme, Transfer};
 /// Time control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunControl {
+    /// The fixed time step, or the first one of an adaptive run (s).
     pub dt: f64,
+    /// Adaptive steps (`solver.dt = "auto"`).
+    pub adaptive: Option<crate::simulation::Adaptive>,
     pub end_time: f64,
     pub max_step_cuts: usize,
     pub output_every: f64,
@@ -31,7 +34,7 @@ pub struct RunControl {
 
 impl RunControl {
     pub fn step_control(&self) -> StepControl {
-        StepControl { dt: self.dt, max_step_cuts: self.max_step_cuts }
+        StepControl { dt: self.dt, max_step_cuts: self.max_step_cuts, adaptive: self.adaptive }
     }
 }
 
@@ -66,6 +69,63 @@ pub struct Built<const D: usize> {
 
 pub(super) struct Checker<'a> {
     pub(super) file: &'a str,
+}
+
+/// `solver.dt` and `[solver.adaptive]`: the fixed step, or the first step and the adaptive
+/// control (defaults in [`AdaptiveSpec`]).
+fn time_step<const D: usize>(
+    c: &Checker<'_>,
+    sv: &SolverSpec,
+    every: f64,
+    model: &Model<D>,
+) -> Result<(f64, Option<crate::simulation::Adaptive>), CaseError> {
+    let auto = match &sv.dt {
+        DtSpec::Seconds(dt) => {
+            c.positive("solver.dt", *dt)?;
+            c.require(*dt <= sv.end_time, "solver.dt", dt, "exceeds solver.end_time")?;
+            c.require(sv.end_time / dt <= 1e9, "solver.dt", dt, "gives more than 1e9 steps")?;
+            if sv.adaptive.is_some() {
+                return Err(c.err("solver.adaptive", "[solver.adaptive]", "applies only with solver.dt = \"auto\""));
+            }
+            return Ok((*dt, None));
+        }
+        DtSpec::Named(n) => n == "auto",
+    };
+    c.require(auto, "solver.dt", &sv.dt, "must be a time step in seconds or \"auto\" (adaptive, with error control)")?;
+    let spec = sv.adaptive.clone().unwrap_or_default();
+    let cell = model.mesh.characteristic_size();
+    // The elastic wave's time to cross a cell, h / c with c = √((K + 4G/3)/ρ): the explicit
+    // stability limit, a start that an implicit step can only grow from.
+    let crossing = model
+        .materials
+        .iter()
+        .map(|m| {
+            use crate::material::ConstitutiveLaw;
+            cell / ((m.law.bulk_modulus() + 4.0 / 3.0 * m.law.shear_modulus()) / m.density).sqrt()
+        })
+        .fold(f64::INFINITY, f64::min);
+    let max = spec.max.unwrap_or(every).min(sv.end_time);
+    let start = spec.start.unwrap_or(crossing.min(max));
+    let min = spec.min.unwrap_or(start * 1e-3);
+    let tolerance = spec.tolerance.unwrap_or(1e-2);
+    let abs_tolerance = spec.abs_tolerance.unwrap_or(1e-4);
+    let cell_fraction = spec.cell_fraction.unwrap_or(0.5);
+    for (key, v) in [
+        ("solver.adaptive.tolerance", tolerance),
+        ("solver.adaptive.abs_tolerance", abs_tolerance),
+        ("solver.adaptive.start", start),
+        ("solver.adaptive.min", min),
+        ("solver.adaptive.max", max),
+        ("solver.adaptive.cell_fraction", cell_fraction),
+    ] {
+        c.positive(key, v)?;
+    }
+    c.require(min <= start, "solver.adaptive.min", min, &format!("exceeds the first step solver.adaptive.start = {start:e} s"))?;
+    if let Some(m) = spec.max {
+        c.require(m >= start, "solver.adaptive.max", m, &format!("is below the first step solver.adaptive.start = {start:e} s"))?;
+    }
+    c.require(sv.end_time / min <= 1e9, "solver.adaptive.min", min, "allows more than 1e9 steps")?;
+    Ok((start, Some(crate::simulation::Adaptive { tolerance, abs_tolerance, cell_fraction, min, max, cell })))
 }
 
 impl Checker<'_> {
@@ -490,10 +550,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
 
     // Solver.
     let sv = &s.solver;
-    c.positive("solver.dt", sv.dt)?;
     c.positive("solver.end_time", sv.end_time)?;
-    c.require(sv.dt <= sv.end_time, "solver.dt", sv.dt, "exceeds solver.end_time")?;
-    c.require(sv.end_time / sv.dt <= 1e9, "solver.dt", sv.dt, "gives more than 1e9 steps")?;
     c.require(sv.max_iterations >= 1, "solver.max_iterations", sv.max_iterations, "must be ≥ 1")?;
     c.positive("solver.rel_tol", sv.rel_tol)?;
     c.require(sv.rel_tol < 1.0, "solver.rel_tol", sv.rel_tol, "must be < 1")?;
@@ -541,8 +598,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Output and scales.
     let every = s.output.every.unwrap_or(sv.end_time / 20.0);
     c.positive("output.every", every)?;
+    let (dt, adaptive) = time_step(&c, sv, every, &model)?;
     let control = RunControl {
-        dt: sv.dt,
+        dt,
+        adaptive,
         end_time: sv.end_time,
         max_step_cuts: sv.max_step_cuts,
         output_every: every,

@@ -456,8 +456,11 @@ pub enum NewtonName {
 pub struct SolverSpec {
     #[serde(default = "default_formulation")]
     pub formulation: Formulation,
-    /// Time step (s).
-    pub dt: f64,
+    /// Time step (s), or "auto" for adaptive steps with error control (`[solver.adaptive]`).
+    pub dt: DtSpec,
+    /// Bounds and tolerance of the adaptive step (with dt = "auto" only).
+    #[serde(default)]
+    pub adaptive: Option<AdaptiveSpec>,
     /// Simulated time to reach (s).
     pub end_time: f64,
     #[serde(default = "default_scheme")]
@@ -494,6 +497,48 @@ pub struct SolverSpec {
     /// Worker threads (0: all cores).
     #[serde(default)]
     pub threads: usize,
+}
+
+/// `solver.dt`: seconds, or a name ("auto").
+#[derive(Clone, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum DtSpec {
+    Seconds(f64),
+    Named(String),
+}
+
+/// As the case file writes it (messages quote it).
+impl std::fmt::Debug for DtSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DtSpec::Seconds(v) => write!(f, "{v}"),
+            DtSpec::Named(n) => write!(f, "{n:?}"),
+        }
+    }
+}
+
+/// `[solver.adaptive]`: the adaptive time step (see [`crate::simulation::step_size`]).
+#[derive(Clone, Debug, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AdaptiveSpec {
+    /// Local error per step allowed, relative to the step's displacement (default 1e-2).
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    /// The error allowed at rest, as a fraction of the cell size (default 1e-4).
+    #[serde(default)]
+    pub abs_tolerance: Option<f64>,
+    /// First step (s); default: the elastic wave's time to cross a cell, h / c.
+    #[serde(default)]
+    pub start: Option<f64>,
+    /// Smallest step (s); default: start / 1000.
+    #[serde(default)]
+    pub min: Option<f64>,
+    /// Longest step (s); default: output.every (steps land on output times anyway).
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// Longest travel of a point in one step, in cells (default 0.5).
+    #[serde(default)]
+    pub cell_fraction: Option<f64>,
 }
 
 fn default_formulation() -> Formulation {

@@ -12,11 +12,12 @@
 //! (u64), payload length (u64), then the stored bytes: the payload, zlib-compressed at level 1
 //! (2.4 MB → 1.0 MB for the quick column's 7,200 points, in about 0.05 s). The payload: dimension D, case fingerprint, the simulation state, the progress, the
 //! particles (D-vectors as D f64, 3×3 tensors as 9 f64), their affine fields (a count, 0 or
-//! one per point, then 2 D² f64 each), the output index as JSON; every
+//! one per point, then 2 D² f64 each), the output index as JSON, the count of steps the error
+//! control rejected (u64); every
 //! variable-length part is length-prefixed. A flipped byte fails the checksum; a time or Δt that
 //! is not finite, a material or body index out of range fail the checks of the reader
-//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 5 checkpoints (no affine fields)
-//! and version 4 (the same, uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
+//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 6 checkpoints (no count of rejected
+//! steps), 5 (no affine fields either) and 4 (the same, uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
 //! message saying so.
 
 use super::atomic::write_atomic;
@@ -27,8 +28,10 @@ use crate::simulation::{RunStats, SimulationState};
 use crate::step::{PhaseTimes, StepperState};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK6";
-/// The previous layout: no affine fields.
+const MAGIC: &[u8; 8] = b"TALUSCK7";
+/// The previous layout: no count of rejected steps at the end.
+const MAGIC_V6: &[u8; 8] = b"TALUSCK6";
+/// The one before: no affine fields either.
 const MAGIC_V5: &[u8; 8] = b"TALUSCK5";
 /// The one before: also no payload-length field, the payload stored uncompressed.
 const MAGIC_V4: &[u8; 8] = b"TALUSCK4";
@@ -170,6 +173,8 @@ fn read_sim(r: &mut R) -> Result<SimulationState, String> {
     let stats = RunStats {
         newton_iterations: r.u()?,
         step_cuts: r.u()?,
+        // Read at the end of the payload (version 7).
+        rejected_steps: 0,
         max_unknowns: r.u()? as usize,
         times: r.times()?,
         last_residual: r.f()?,
@@ -297,6 +302,7 @@ pub fn write<const D: usize>(
     write_progress(&mut w, progress);
     write_particles(&mut w, particles);
     w.bytes(output_state.as_bytes());
+    w.u(sim.stats.rejected_steps);
     let stored = {
         use std::io::Write;
         let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(w.0.len() / 2), flate2::Compression::new(1));
@@ -321,7 +327,7 @@ pub fn read<const D: usize>(path: &Path) -> Result<Checkpoint<D>, String> {
 fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
     let mut r = R(bytes, 0);
     let magic = r.take(8).map_err(|_| "not a talus checkpoint (too short)")?;
-    if magic != MAGIC && magic != MAGIC_V5 && magic != MAGIC_V4 {
+    if magic != MAGIC && magic != MAGIC_V6 && magic != MAGIC_V5 && magic != MAGIC_V4 {
         return Err(if magic.starts_with(b"TALUSCK") {
             "a checkpoint of an earlier talus version, which did not keep the whole state of the run; \
              it cannot resume exactly: rerun without --resume"
@@ -330,7 +336,7 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
             "not a talus checkpoint".into()
         });
     }
-    let (compressed, with_affine) = (magic != MAGIC_V4, magic == MAGIC);
+    let (compressed, with_affine, with_rejected) = (magic != MAGIC_V4, magic == MAGIC || magic == MAGIC_V6, magic == MAGIC);
     let len = r.u()? as usize;
     let crc = r.u()?;
     let payload_len = if compressed { r.u()? as usize } else { len };
@@ -363,7 +369,7 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
         return Err(format!("a {dim}D checkpoint, the case is {D}D"));
     }
     let fingerprint = r.u()?;
-    let sim = read_sim(&mut r)?;
+    let mut sim = read_sim(&mut r)?;
     if !(sim.time.is_finite() && sim.time >= 0.0) {
         return Err(format!("holds the time {}", sim.time));
     }
@@ -373,6 +379,9 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
     let progress = read_progress(&mut r)?;
     let particles = read_particles(&mut r, with_affine)?;
     let output_state = String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "has an output index that is not UTF-8")?;
+    if with_rejected {
+        sim.stats.rejected_steps = r.u()?;
+    }
     if r.1 != payload.len() {
         return Err(format!("has {} bytes after its end", payload.len() - r.1));
     }
@@ -423,28 +432,40 @@ mod tests {
     }
 
     #[test]
-    fn version_5_and_4_checkpoints_still_resume() {
-        // Version 5: the payload without the affine fields' count (the 8 bytes before the
-        // output index, which is "{}": 8 + 2 bytes). Version 4: that payload stored
-        // uncompressed, without the payload-length field.
+    fn the_count_of_rejected_steps_survives() {
+        let mut ck = sample();
+        ck.sim.stats.rejected_steps = 5;
+        assert_eq!(parse::<3>(&bytes(&ck)).unwrap().sim.stats.rejected_steps, 5);
+    }
+
+    #[test]
+    fn version_6_5_and_4_checkpoints_still_resume() {
+        // Version 6: the payload without the trailing count of rejected steps (8 bytes).
+        // Version 5: without the affine fields' count as well (the 8 bytes before the output
+        // index, which is "{}": 8 + 2 bytes). Version 4: that payload stored uncompressed,
+        // without the payload-length field.
         use std::io::Read;
-        let v6 = bytes(&sample());
+        let compress = |payload: &[u8], magic: &[u8; 8]| {
+            use std::io::Write;
+            let mut e = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::new(1));
+            e.write_all(payload).unwrap();
+            let stored = e.finish().unwrap();
+            let mut file = magic.to_vec();
+            file.extend_from_slice(&(stored.len() as u64).to_le_bytes());
+            file.extend_from_slice(&(crc32fast::hash(&stored) as u64).to_le_bytes());
+            file.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+            file.extend_from_slice(&stored);
+            file
+        };
+        let v7 = bytes(&sample());
         let mut payload = Vec::new();
-        flate2::read::ZlibDecoder::new(&v6[32..]).read_to_end(&mut payload).unwrap();
+        flate2::read::ZlibDecoder::new(&v7[32..]).read_to_end(&mut payload).unwrap();
+        payload.truncate(payload.len() - 8);
+        assert_eq!(parse::<3>(&compress(&payload, MAGIC_V6)).unwrap(), sample());
         let n = payload.len();
         assert_eq!(payload[n - 18..n - 10], [0u8; 8], "the affine count is not where expected");
         payload.drain(n - 18..n - 10);
-        let stored = {
-            use std::io::Write;
-            let mut e = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::new(1));
-            e.write_all(&payload).unwrap();
-            e.finish().unwrap()
-        };
-        let mut v5 = MAGIC_V5.to_vec();
-        v5.extend_from_slice(&(stored.len() as u64).to_le_bytes());
-        v5.extend_from_slice(&(crc32fast::hash(&stored) as u64).to_le_bytes());
-        v5.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        v5.extend_from_slice(&stored);
+        let v5 = compress(&payload, MAGIC_V5);
         assert_eq!(parse::<3>(&v5).unwrap(), sample());
         let mut v4 = MAGIC_V4.to_vec();
         v4.extend_from_slice(&(payload.len() as u64).to_le_bytes());

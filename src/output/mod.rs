@@ -1,13 +1,15 @@
 //! Everything written to a run's output folder, always atomically (see [`atomic`]):
 //! - `particles_NNNNN.vtu` + `particles.pvd`, `grid.vtu` (the mesh, once) and, when a case asks
 //!   for nodal fields, `grid_NNNNN.vtu` + `grid.pvd` (ParaView; see [`vtu`]),
-//! - `time_series.csv` (one row per snapshot), `summary.json`, `case.toml` (the case as run),
+//! - `time_series.csv` (one row per snapshot), `steps.csv` (one row per attempted step, see
+//!   [`steps`]), `summary.json`, `case.toml` (the case as run),
 //! - `checkpoint.bin` (resume with `talus run --resume`).
 
 pub mod atomic;
 pub mod checkpoint;
 pub mod folder;
 pub mod read;
+pub mod steps;
 pub mod vtk_encoding;
 pub mod vtu;
 

@@ -27,7 +27,7 @@ use rayon::prelude::*;
 
 /// Commit the converged increments `du` (and, mixed, the nodal pressures `pi`). Each point's
 /// trial state is recomputed from them ([`trial_point`]: the numbers of the converged
-/// assembly).
+/// assembly). Returns the longest distance a point travelled (m).
 #[allow(clippy::too_many_arguments)]
 pub fn g2p<const D: usize>(
     model: &Model<D>,
@@ -40,13 +40,15 @@ pub fn g2p<const D: usize>(
     transfer: Transfer,
     pic: f64,
     integ: &Integrator,
-) {
+) -> f64 {
     let mesh = &model.mesh;
     let nne = mesh.kind.nodes();
     let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, volume0, .. } = particles;
     let (material, volume0) = (&*material, &*volume0);
-    (x, u, v, a, f, history, stress, mean_stress, regime).into_par_iter().enumerate().for_each(
-        |(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
+    (x, u, v, a, f, history, stress, mean_stress, regime)
+        .into_par_iter()
+        .enumerate()
+        .map(|(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
             let e = located.elem[p] as usize;
             let nodes = mesh.element(e);
             let shape = mesh.shape(e, &located.xi[p]);
@@ -87,6 +89,9 @@ pub fn g2p<const D: usize>(
             *st = t.response.tau / f_new.determinant();
             *mean = t.mean;
             *reg = t.response.regime as u8;
-        },
-    );
+            crate::math::dim::dot(&d, &d)
+        })
+        // The largest of the squared distances: exact in any order, so the same for any thread count.
+        .reduce(|| 0.0, f64::max)
+        .sqrt()
 }

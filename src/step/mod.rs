@@ -47,6 +47,10 @@ pub enum StepError {
     Inverted { iteration: usize, det: f64, particle: usize, x: [f64; 3], dim: usize },
     #[error("linear solve failed at Newton iteration {iteration}: {message}")]
     Linear { iteration: usize, message: String },
+    /// The step converged but its local error estimate exceeds the limit the caller set
+    /// ([`Stepper::error_tolerance`]); `increment` is the RMS displacement increment.
+    #[error("the local error estimate {error:.3e} m exceeds the limit {limit:.3e} m")]
+    Inaccurate { error: f64, increment: f64, limit: f64, iterations: usize },
 }
 
 /// "(x, y)" or "(x, y, z)".
@@ -93,6 +97,13 @@ impl PhaseTimes {
 #[derive(Clone, Debug, Default)]
 pub struct StepReport {
     pub dt: f64,
+    /// Mass-weighted RMS of the nodal local error estimate (β − ⅙) Δt² Δa (m; see
+    /// [`crate::simulation::step_size`]) and of the displacement increment Δu, over the same
+    /// nodes.
+    pub local_error: f64,
+    pub increment: f64,
+    /// The longest distance a material point travelled in the step (m).
+    pub travel: f64,
     pub newton: newton::NewtonReport,
     /// Free equations of the step.
     pub unknowns: usize,
@@ -175,9 +186,37 @@ fn body_forces<const D: usize>(
     forces
 }
 
+/// The mass-weighted root mean squares over the free nodes of the local error estimate
+/// (β − ⅙) Δt² (a_{n+1} − a_n) of the increments `du` (see [`crate::simulation::step_size`]) and
+/// of the increments themselves.
+fn local_error<const D: usize>(eq: &[Equation], nodal: &NodalFields<D>, du: &[[f64; D]], integ: &Integrator) -> (f64, f64) {
+    let (mut sum, mut sum_du, mut mass) = (0.0, 0.0, 0.0);
+    // The numbering is node-major: a node's equations are consecutive.
+    let mut last = u32::MAX;
+    for &(node, c) in eq {
+        let (i, c) = (node as usize, c as usize);
+        if c >= D {
+            continue;
+        }
+        let (v, a) = (nodal.v[i][c], nodal.a[i][c]);
+        let e = integ.local_error(a, integ.acceleration(du[i][c], v, a));
+        sum += nodal.mass[i] * e * e;
+        sum_du += nodal.mass[i] * du[i][c] * du[i][c];
+        if node != last {
+            mass += nodal.mass[i];
+            last = node;
+        }
+    }
+    if mass > 0.0 { ((sum / mass).sqrt(), (sum_du / mass).sqrt()) } else { (0.0, 0.0) }
+}
+
 /// Advances particles in time; holds every buffer that lives from step to step.
 pub struct Stepper<const D: usize> {
     pub settings: StepSettings,
+    /// (relative, absolute in m): a converged step whose local error estimate exceeds
+    /// relative × increment + absolute fails with [`StepError::Inaccurate`], leaving the points
+    /// untouched (None: never).
+    pub error_tolerance: Option<(f64, f64)>,
     located: Located<D>,
     nodal: NodalFields<D>,
     system: Option<System>,
@@ -210,6 +249,7 @@ impl<const D: usize> Stepper<D> {
     pub fn new(settings: StepSettings) -> Self {
         Self {
             settings,
+            error_tolerance: None,
             located: Located::default(),
             nodal: NodalFields::default(),
             system: None,
@@ -433,6 +473,14 @@ impl<const D: usize> Stepper<D> {
                 return Err(e);
             }
         };
+        let (local_error, increment) = local_error(&system.eq, &self.nodal, &self.du, &integ);
+        if let Some((rel, abs)) = self.error_tolerance {
+            let limit = rel * increment + abs;
+            if local_error > limit {
+                self.pi_active.clear();
+                return Err(StepError::Inaccurate { error: local_error, increment, limit, iterations: report.iterations });
+            }
+        }
         self.pi_active.clear();
         self.pi_active.extend_from_slice(&self.nodal.active);
         self.previous_internal = report.internal_force;
@@ -475,7 +523,7 @@ impl<const D: usize> Stepper<D> {
                 }
             }
         }
-        g2p::g2p(
+        let travel = g2p::g2p(
             model,
             particles,
             &self.located,
@@ -498,6 +546,9 @@ impl<const D: usize> Stepper<D> {
 
         Ok(StepReport {
             dt,
+            local_error,
+            increment,
+            travel,
             newton: report,
             unknowns: system.pattern.n,
             active_nodes: self.nodal.active.iter().filter(|&&a| a).count(),

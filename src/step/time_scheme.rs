@@ -70,6 +70,13 @@ impl Integrator {
         }
     }
 
+    /// Local truncation error of the displacement update, (β − ⅙) Δt² (a_{n+1} − a_n) (see
+    /// [`crate::simulation::step_size`]); zero in a quasi-static step.
+    #[inline]
+    pub fn local_error(&self, a_old: f64, a_new: f64) -> f64 {
+        if self.dynamic { (self.beta - 1.0 / 6.0) * self.dt * self.dt * (a_new - a_old) } else { 0.0 }
+    }
+
     #[inline]
     pub fn velocity(&self, v: f64, a_old: f64, a_new: f64) -> f64 {
         if self.dynamic { v + self.dt * ((1.0 - self.gamma) * a_old + self.gamma * a_new) } else { 0.0 }
@@ -102,6 +109,39 @@ mod tests {
         let e0 = 0.5 * 4.0 * std::f64::consts::PI.powi(2);
         let (_, e) = oscillate(TimeScheme::Newmark, 1000, 0.01);
         assert!((e - e0).abs() < 1e-10 * e0);
+    }
+
+    #[test]
+    fn the_local_error_estimate_predicts_the_error_of_a_step() {
+        // One step of the oscillator u = sin ωt from (u, v) = (0, ω), where u⃛ = −ω³ ≠ 0: the
+        // estimate (β − ⅙) Δt² Δa against the step's true error u_h − sin ωΔt, for two steps. Both are O(Δt³) (ratio 8 when Δt
+        // halves) and agree to O(Δt): within 5% at ωΔt ≤ 0.1.
+        let (m, k) = (1.0, 4.0 * std::f64::consts::PI.powi(2));
+        let w = k.sqrt();
+        for scheme in [TimeScheme::Newmark, TimeScheme::Bossak { alpha_m: -0.1 }] {
+            let mut errors = Vec::new();
+            for dt in [0.1 / w, 0.05 / w] {
+                let it = Integrator::new(scheme, dt);
+                let (u, v, a) = (0.0f64, w, 0.0f64);
+                let r0 = it.inertia(m, 0.0, v, a) + k * u;
+                let du = -r0 / (it.inertia_stiffness(m) + k);
+                let a_new = it.acceleration(du, v, a);
+                let truth = u + du - (w * dt).sin();
+                let estimate = it.local_error(a, a_new);
+                errors.push(truth);
+                if scheme == TimeScheme::Newmark {
+                    assert!((estimate / truth - 1.0).abs() < 0.05, "{estimate} vs {truth}");
+                } else {
+                    // Bossak's displacement error has the same order; its estimate is within 2×.
+                    assert!(
+                        estimate.signum() == truth.signum() && (estimate / truth).abs().ln().abs() < 2f64.ln(),
+                        "{estimate} vs {truth}"
+                    );
+                }
+            }
+            let order = (errors[0] / errors[1]).log2();
+            assert!(order > 1.9, "{scheme:?}: order {order}");
+        }
     }
 
     #[test]

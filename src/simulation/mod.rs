@@ -1,9 +1,15 @@
 //! A simulation in time: the model, the particles, the stepper and the clock, with step-size
 //! control. A step that fails to converge (or inverts an element, or whose linear solve fails) is
-//! discarded and retried at half the time step, up to `max_step_cuts` times and never below
-//! Δt / 2^max_step_cuts; after four successful steps the step grows back (×2) towards the
-//! requested Δt. A step that still fails
-//! stops the run with the step, time, Δt and reason, leaving the last converged state intact.
+//! discarded and retried at half the time step, up to `max_step_cuts` times in a row. With a
+//! fixed Δt the step never goes below Δt / 2^max_step_cuts and grows back (×2) towards the
+//! requested Δt after four successful steps; with an adaptive one ([`step_size`]) the error
+//! estimate, the points' travel and Newton's effort choose every step within its bounds. A step
+//! that still fails stops the run with the step, time, Δt and reason, leaving the last converged
+//! state intact. Every attempt is logged ([`StepRecord`]).
+
+pub mod step_size;
+
+pub use step_size::{Adaptive, Reason};
 
 use crate::model::Model;
 use crate::particles::Particles;
@@ -14,6 +20,8 @@ use crate::step::{PhaseTimes, StepError, StepReport, StepSettings, Stepper, Step
 pub struct RunStats {
     pub newton_iterations: u64,
     pub step_cuts: u64,
+    /// Converged steps rejected by the error control (adaptive Δt).
+    pub rejected_steps: u64,
     pub max_unknowns: usize,
     pub times: PhaseTimes,
     /// ‖r‖/F of the last converged step.
@@ -32,10 +40,43 @@ pub enum RunError {
 /// The step-size control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepControl {
-    /// The requested time step (s).
+    /// The requested time step (s); with `adaptive`, the first step.
     pub dt: f64,
-    /// Halvings of a failed step before the run stops.
+    /// Halvings of a failed step in a row before the run stops.
     pub max_step_cuts: usize,
+    /// Adaptive steps with error control (None: a fixed Δt).
+    pub adaptive: Option<Adaptive>,
+}
+
+impl StepControl {
+    pub fn fixed(dt: f64, max_step_cuts: usize) -> Self {
+        Self { dt, max_step_cuts, adaptive: None }
+    }
+
+    /// The longest step the control may take.
+    pub fn max_dt(&self) -> f64 {
+        self.adaptive.map_or(self.dt, |a| a.max)
+    }
+}
+
+/// One attempt at a step (a row of `steps.csv`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepRecord {
+    /// Steps completed before the attempt.
+    pub step: u64,
+    /// Its start time (s).
+    pub time: f64,
+    pub dt: f64,
+    pub accepted: bool,
+    /// Newton iterations (0 for a failed solve).
+    pub iterations: usize,
+    /// RMS local error estimate (m; NaN for a failed solve).
+    pub local_error: f64,
+    /// Longest point travel in cells (NaN unless accepted).
+    pub travel: f64,
+    /// The step size after this attempt, and why.
+    pub next_dt: f64,
+    pub reason: Reason,
 }
 
 /// Where a simulation stands, as observers see it.
@@ -73,6 +114,10 @@ pub struct Simulation<const D: usize> {
     pub dt: f64,
     pub stats: RunStats,
     good_steps: usize,
+    /// Every attempt so far (for `steps.csv`).
+    pub log: Vec<StepRecord>,
+    /// The cell size h (m) the travel is measured in.
+    cell: f64,
 }
 
 /// What the caller hears about while advancing.
@@ -85,7 +130,10 @@ impl StepObserver for () {}
 
 impl<const D: usize> Simulation<D> {
     pub fn new(model: Model<D>, particles: Particles<D>, settings: StepSettings, control: StepControl) -> Self {
+        let cell = model.mesh.characteristic_size();
         Self {
+            cell,
+            log: Vec::new(),
             model,
             particles,
             stepper: Stepper::new(settings),
@@ -114,8 +162,9 @@ impl<const D: usize> Simulation<D> {
         if !(state.time.is_finite() && state.time >= 0.0) {
             return Err(format!("holds the time {}", state.time));
         }
-        if !(state.dt.is_finite() && state.dt > 0.0 && state.dt <= self.control.dt) {
-            return Err(format!("holds the time step {} (the case asks for {})", state.dt, self.control.dt));
+        let max = self.control.max_dt();
+        if !(state.dt.is_finite() && state.dt > 0.0 && state.dt <= max * (1.0 + 1e-12)) {
+            return Err(format!("holds the time step {} (the case allows at most {max})", state.dt));
         }
         // The last step started one step length before the clock.
         self.stepper.restore(&self.model, state.stepper, state.time - state.stats.last_step)?;
@@ -143,7 +192,29 @@ impl<const D: usize> Simulation<D> {
         let mut cuts = 0;
         while target - self.time > 1e-9 * self.dt && halt - self.time > 1e-9 * self.dt {
             let remaining = target - self.time;
-            let dt = step_size(remaining, self.dt);
+            let adaptive = self.control.adaptive;
+            let dt = match adaptive {
+                // Two equal steps rather than a full one and a sliver to land on the output time.
+                Some(_) if remaining > self.dt * (1.0 + 1e-3) && remaining < 2.0 * self.dt => 0.5 * remaining,
+                _ => step_size(remaining, self.dt),
+            };
+            // The smallest step allowed is accepted whatever its error.
+            self.stepper.error_tolerance = match adaptive {
+                Some(a) if dt > a.min * (1.0 + 1e-9) => Some(a.error_tolerance()),
+                _ => None,
+            };
+            let start = self.time;
+            let mut record = StepRecord {
+                step: self.steps,
+                time: start,
+                dt,
+                accepted: false,
+                iterations: 0,
+                local_error: f64::NAN,
+                travel: f64::NAN,
+                next_dt: dt,
+                reason: Reason::Fixed,
+            };
             match self.stepper.step(&self.model, &mut self.particles, self.time, dt) {
                 Ok(report) => {
                     self.time = if dt == remaining { target } else { self.time + dt };
@@ -154,23 +225,64 @@ impl<const D: usize> Simulation<D> {
                     self.stats.last_residual = *report.newton.residuals.last().unwrap_or(&0.0);
                     self.stats.last_step = dt;
                     cuts = 0;
-                    self.good_steps += 1;
-                    if self.dt < self.control.dt && self.good_steps >= 4 {
-                        self.dt = (2.0 * self.dt).min(self.control.dt);
-                        self.good_steps = 0;
-                    }
+                    let (next, reason) = match adaptive {
+                        Some(a) => a.next(
+                            self.dt,
+                            &step_size::Outcome {
+                                dt,
+                                error: report.local_error,
+                                increment: report.increment,
+                                travel: report.travel,
+                                iterations: report.newton.iterations,
+                                max_iterations: self.stepper.settings.max_iterations,
+                            },
+                        ),
+                        None => {
+                            self.good_steps += 1;
+                            if self.dt < self.control.dt && self.good_steps >= 4 {
+                                self.good_steps = 0;
+                                ((2.0 * self.dt).min(self.control.dt), Reason::Growth)
+                            } else {
+                                (self.dt, Reason::Fixed)
+                            }
+                        }
+                    };
+                    self.dt = next;
+                    record = StepRecord {
+                        accepted: true,
+                        iterations: report.newton.iterations,
+                        local_error: report.local_error,
+                        travel: report.travel / self.cell,
+                        next_dt: next,
+                        reason,
+                        ..record
+                    };
+                    self.log.push(record);
                     obs.step_done(&self.status(), &report);
                 }
+                Err(StepError::Inaccurate { error, increment, iterations, .. }) if adaptive.is_some() => {
+                    let a = adaptive.unwrap();
+                    let o = step_size::Outcome { dt, error, increment, travel: 0.0, iterations, max_iterations: 0 };
+                    let (next, reason) = a.after_rejection(&o);
+                    self.stats.rejected_steps += 1;
+                    self.dt = next;
+                    self.log.push(StepRecord { iterations, local_error: error, next_dt: next, reason, ..record });
+                }
                 Err(error) => {
-                    // Never below Δt / 2^max_step_cuts, however many cuts succeeded before.
-                    let dt_min = self.control.dt / 2f64.powi(self.control.max_step_cuts as i32);
+                    // Never below the smallest step allowed, however many cuts succeeded before.
+                    let dt_min = match adaptive {
+                        Some(a) => a.min,
+                        None => self.control.dt / 2f64.powi(self.control.max_step_cuts as i32),
+                    };
                     if error.is_recoverable() && cuts < self.control.max_step_cuts && 0.5 * dt >= dt_min * (1.0 - 1e-9) {
                         cuts += 1;
                         self.stats.step_cuts += 1;
                         self.good_steps = 0;
                         self.dt = dt * 0.5;
+                        self.log.push(StepRecord { next_dt: self.dt, reason: Reason::Cut, ..record });
                         obs.step_cut(&self.status(), self.dt, &error);
                     } else {
+                        self.log.push(StepRecord { reason: Reason::Cut, ..record });
                         return Err(RunError::StepFailed { step: self.steps + 1, time: self.time, dt, error });
                     }
                 }
