@@ -279,7 +279,12 @@ fn print_summary(s: &Summary, out: &Path) {
             .filter_map(|(side, r)| r.map(|r| format!("runout {side} {r:.4}")))
             .collect::<Vec<_>>()
             .join(", ");
-        println!("  column     {state}; {runout}; height {:.4} m (H/l0 = {:.4})", c.max_height, c.height_ratio);
+        let edges = [("right", c.edge_runout_right), ("left", c.edge_runout_left)]
+            .into_iter()
+            .filter_map(|(side, r)| r.map(|r| format!(" {side} {r:.4}")))
+            .collect::<String>();
+        let edges = if edges.is_empty() { String::new() } else { format!("; deposit edge runout{edges}") };
+        println!("  column     {state}; {runout}{edges}; height {:.4} m (H/l0 = {:.4})", c.max_height, c.height_ratio);
     }
     if let Some(e) = &s.error {
         println!("  note       {e}");

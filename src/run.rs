@@ -156,6 +156,12 @@ pub struct ColumnSummary {
     pub front_left: Option<f64>,
     pub runout_right: Option<f64>,
     pub runout_left: Option<f64>,
+    /// Edges of the main deposit (m; plane strain) and their runouts (see
+    /// [`crate::measure::column`]).
+    pub edge_right: Option<f64>,
+    pub edge_left: Option<f64>,
+    pub edge_runout_right: Option<f64>,
+    pub edge_runout_left: Option<f64>,
     /// Final height H_f (m) and H_f/l₀.
     pub max_height: f64,
     pub height_ratio: f64,
@@ -185,6 +191,10 @@ fn column_summary<const D: usize>(run: &Run<D>, rest: Option<f64>) -> Option<Col
         front_left: m.front_left,
         runout_right: m.front_right.zip(geo.right_edge).map(|(f, e)| geo.runout(f, e)),
         runout_left: m.front_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)),
+        edge_right: m.edge_right,
+        edge_left: m.edge_left,
+        edge_runout_right: m.edge_right.zip(geo.right_edge).map(|(f, e)| geo.runout(f, e)),
+        edge_runout_left: m.edge_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)),
         max_height: m.max_height,
         height_ratio: m.max_height / geo.length,
         corner_heights: m.corner_heights,
@@ -220,6 +230,15 @@ fn row<const D: usize>(run: &Run<D>, e0: &Energies, since: (u64, u64), wall: f64
             m.front_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)).unwrap_or(nan),
             m.max_height,
         ]);
+        if D == 2 {
+            columns.extend(["edge_right", "edge_left", "edge_runout_right", "edge_runout_left"].map(String::from));
+            values.extend([
+                m.edge_right.unwrap_or(nan),
+                m.edge_left.unwrap_or(nan),
+                m.edge_right.zip(geo.right_edge).map(|(f, e)| geo.runout(f, e)).unwrap_or(nan),
+                m.edge_left.zip(geo.left_edge).map(|(f, e)| geo.runout(f, e)).unwrap_or(nan),
+            ]);
+        }
         for (k, h) in m.corner_heights.iter().enumerate() {
             columns.push(format!("corner_height_{}", k + 1));
             values.push(*h);

@@ -680,6 +680,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             c.require(col.left_edge.is_some() || col.right_edge.is_some(), "column.right_edge", "missing", "give at least one free edge")?;
             c.require(col.rest_fraction.is_finite() && col.rest_fraction >= 0.0, "column.rest_fraction", col.rest_fraction, "must be ≥ 0")?;
             let corners = col.corners.clone().unwrap_or_else(|| [col.left_edge, col.right_edge].into_iter().flatten().collect());
+            let edge_thickness = col.edge_thickness.unwrap_or(0.1 * sc.height);
+            c.positive("column.edge_thickness", edge_thickness)?;
             Some(ColumnGeometry {
                 left_edge: col.left_edge,
                 right_edge: col.right_edge,
@@ -692,6 +694,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 corner_points: Vec::new(),
                 cell: g.cell_size,
                 axis: col.axis,
+                edge_thickness,
             })
         }
     };

@@ -651,6 +651,9 @@ pub struct ColumnSpec {
     /// so far (checked at every snapshot); 0 never stops early.
     #[serde(default = "default_rest")]
     pub rest_fraction: f64,
+    /// The deposit's thickness at its edge (m) [default: 10% of scales.height].
+    #[serde(default)]
+    pub edge_thickness: Option<f64>,
 }
 
 fn default_rest() -> f64 {

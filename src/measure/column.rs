@@ -8,6 +8,14 @@
 //!   the mass on that side (of the column's centre line; all the mass for a wall column) — the
 //!   farthest x with material, ignoring a thin spray or stray points ahead of the toe; a mass
 //!   quantile, so it moves continuously;
+//! - **deposit edge** (right or left, plane strain): the edge of the main deposit, where its
+//!   thickness falls to `edge_thickness` (default 10% of h₀). The thickness over a bin is the
+//!   points' reference area in it over the bin width — the depth the material would have at its
+//!   initial density, so a single stray point or a sheet thinner than a cell adds almost nothing.
+//!   Walking out from the centre line (the wall), the edge is the first crossing of the
+//!   threshold, interpolated linearly between bin centres. Unlike the front, which sits in a
+//!   sheet of the toe thinner than a cell and moves with the time step and the transfer, the
+//!   edge is a property of the resolved deposit — what a ruler on the laboratory deposit reads;
 //! - **maximum height**: the highest point above the base;
 //! - **corner height**: the top of the material (highest point) in the bin just inside each
 //!   original upper corner (the bin ending at a right corner, starting at a left one) — the seed's
@@ -63,6 +71,8 @@ pub struct ColumnGeometry {
     pub cell: f64,
     /// The vertical axis (x, y) of an axisymmetric column (3D): measure along the radius.
     pub axis: Option<[f64; 2]>,
+    /// The deposit's thickness at its edge (m).
+    pub edge_thickness: f64,
 }
 
 /// Measurements at one instant.
@@ -70,6 +80,9 @@ pub struct ColumnGeometry {
 pub struct ColumnState {
     pub front_right: Option<f64>,
     pub front_left: Option<f64>,
+    /// Edges of the main deposit (plane strain only).
+    pub edge_right: Option<f64>,
+    pub edge_left: Option<f64>,
     pub max_height: f64,
     pub corner_heights: Vec<f64>,
     /// Turning angle of the free surface at each tracked corner point (degrees).
@@ -200,11 +213,43 @@ impl ColumnGeometry {
         ColumnState {
             front_right: self.right_edge.and_then(|_| front(1.0)),
             front_left: self.left_edge.and_then(|_| front(-1.0)),
+            edge_right: self.right_edge.and_then(|_| self.deposit_edge(p, centre, 1.0)),
+            edge_left: self.left_edge.and_then(|_| self.deposit_edge(p, centre, -1.0)),
             max_height,
             corner_heights,
             corner_angles,
             azimuthal_spread: self.azimuthal_spread(p),
         }
+    }
+
+    /// The edge of the main deposit on one side (`side` = ±1) of `centre` (see the module notes);
+    /// None in 3D, or where the deposit is nowhere as thick as the threshold.
+    fn deposit_edge<const D: usize>(&self, p: &Particles<D>, centre: f64, side: f64) -> Option<f64> {
+        if D != 2 {
+            return None;
+        }
+        let mut area: Vec<f64> = Vec::new();
+        for i in 0..p.len() {
+            let d = (p.x[i][0] - centre) * side;
+            if d < 0.0 {
+                continue;
+            }
+            let k = (d / self.bin) as usize;
+            if k >= area.len() {
+                area.resize(k + 1, 0.0);
+            }
+            area[k] += p.volume0[i];
+        }
+        let thick = |k: usize| area.get(k).map_or(0.0, |a| a / self.bin);
+        let t = self.edge_thickness;
+        if thick(0) < t {
+            return None;
+        }
+        let k = (0..).find(|&k| thick(k + 1) < t).unwrap();
+        // Linear between the centres of bins k (at or above the threshold) and k + 1 (below).
+        let (a, b) = (thick(k), thick(k + 1));
+        let d = (k as f64 + 0.5 + (a - t) / (a - b)) * self.bin;
+        Some(centre + side * d)
     }
 
     /// Whether the flow is quiet at this instant (see the module notes; the caller asks for two
@@ -281,6 +326,7 @@ mod tests {
             corner_points: vec![],
             cell: 0.004,
             axis: None,
+            edge_thickness: 0.015,
         };
         let mut p = strip(-0.2, 0.25, 0.05, 400);
         // A stray point far ahead (0.01% of the side's mass) must not move the front.
@@ -306,6 +352,47 @@ mod tests {
         assert!(geo.quiet(&m, 1e-4, 1.0) && !geo.quiet(&m, 1e-2, 1.0) && !geo.quiet(&m, 0.0, 0.0));
         let still = geo.measure(&strip(-0.1, 0.1, 0.15, 200));
         assert!(!geo.quiet(&still, 0.0, 1.0), "an unmoved column is not at rest, it has not started");
+    }
+
+    #[test]
+    fn the_deposit_edge_is_where_the_thickness_falls_to_the_threshold() {
+        let geo = ColumnGeometry {
+            left_edge: None,
+            right_edge: Some(0.1),
+            corners: vec![0.1],
+            base: 0.0,
+            height: 0.15,
+            length: 0.1,
+            bin: 0.002,
+            rest_fraction: 1e-3,
+            corner_points: vec![],
+            cell: 0.004,
+            axis: None,
+            edge_thickness: 0.015,
+        };
+        // A wedge against the wall at x = 0: thickness 0.1 (1 − x/0.3), so 0.015 at x = 0.255 m;
+        // 40 points per bin column, each carrying its share of the wedge's area.
+        let mut p = Particles::default();
+        let (n, w) = (150, 0.002);
+        for i in 0..n {
+            let x = (i as f64 + 0.5) * w;
+            let t = 0.1 * (1.0 - x / 0.3);
+            for j in 0..40 {
+                p.push([x, t * (j as f64 + 0.5) / 40.0], w * t / 40.0, 1000.0, [0.0, 0.0], 0, 0);
+            }
+        }
+        let edge = geo.measure(&p).edge_right.unwrap();
+        // Linear interpolation of a linear profile between bin centres: exact up to round-off.
+        assert!((edge - 0.255).abs() < 1e-9, "edge {edge}");
+        // A thin sheet (a tenth of the threshold) 0.1 m long beyond, and a stray point far ahead,
+        // move the front but not the edge.
+        for i in 0..50 {
+            p.push([0.3 + (i as f64 + 0.5) * w, 0.0005], w * 0.0015, 1000.0, [0.0, 0.0], 0, 0);
+        }
+        p.push([0.55, 0.001], 1e-6, 1000.0, [0.0, 0.0], 0, 0);
+        let m = geo.measure(&p);
+        assert!((m.edge_right.unwrap() - 0.255).abs() < 1e-9);
+        assert!(m.front_right.unwrap() > 0.3);
     }
 
     #[test]
@@ -336,6 +423,7 @@ mod tests {
             corner_points: vec![],
             cell: 0.01,
             axis: Some([0.0, 0.0]),
+            edge_thickness: 0.01,
         };
         let m = geo.measure(&p);
         // The outermost 0.2% of a uniform disc's mass lies beyond r = 0.2 √(1 − 0.002) ≈ 0.1998.
