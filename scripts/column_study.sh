@@ -85,7 +85,7 @@ if want locking; then
   for nu in 0.29 0.45 0.49; do
     for f in irreducible mixed; do
       run "locking_nu${nu}_$f" cases/column_collapse_quick.toml --set grid.diagonal=right \
-        --set materials.sand.poisson_ratio=$nu --set solver.formulation=$f --set solver.end_time=0.1
+        --set materials.sand.poisson_ratio=$nu --set solver.formulation=$f --set solver.end_time=0.1 --set solver.dt=1e-4
     done
   done
 fi
@@ -101,7 +101,7 @@ if want perf; then
   # Timings to T = 0.8 (t = 0.066 s) at the seed's resolution, on both cores with nothing else
   # running (issue #5's targets: wall case < 2 min, free column < 4 min).
   for f in irreducible mixed; do
-    run "perf_wall_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --until 0.066
+    run "perf_wall_$f" cases/column_collapse_wall.toml --set solver.formulation=$f --set solver.dt=1e-5 --until 0.066
     run "perf_free_$f" cases/column_collapse.toml --set solver.formulation=$f --until 0.066
   done
 fi

@@ -22,7 +22,7 @@ run() { # name case [--set ...]
   $T run "$case" --out "$OUT/$name" --quiet --overwrite ${THREADS:+--threads $THREADS} --set output.vtu=false "$@" | tail -n 2 ||
     echo "== $name FAILED"
 }
-run instantaneous cases/column_collapse_quick.toml
+run instantaneous cases/column_collapse_quick.toml --set solver.dt=1e-4   # the gate runs' step
 for v in 1 2 4; do
   run "gate-${v}ms" cases/column_collapse_gate.toml --set "rigid_bodies.0.velocity=[0.0,$v.0]" --set "rigid_bodies.1.velocity=[0.0,$v.0]"
 done

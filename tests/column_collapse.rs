@@ -24,7 +24,10 @@ fn collapse(case: &str, name: &str, overrides: &[&str]) -> (Summary, PathBuf) {
 #[test]
 fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
     for formulation in ["irreducible", "mixed"] {
-        let (s, dir) = collapse("cases/column_collapse_quick.toml", formulation, &[&format!("solver.formulation={formulation}")]);
+        // The irreducible run at the fixed step of the regression pin below, the mixed one at the
+        // case's adaptive steps.
+        let dt = if formulation == "irreducible" { "solver.dt=1e-4" } else { "solver.dt=\"auto\"" };
+        let (s, dir) = collapse("cases/column_collapse_quick.toml", formulation, &[&format!("solver.formulation={formulation}"), dt]);
         assert!(s.finished, "{formulation}: {:?}", s.error);
         // Every point is kept (a point leaving the grid stops a run) and the mass is the exact
         // mass of the column, ρ l h = 2200 × 0.2 × 0.15 kg/m, to round-off.
