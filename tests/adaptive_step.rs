@@ -62,12 +62,11 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
     assert!(fine.0 < 8.0 * 1e-2 / 8.0, "error {:.3e} at tolerance 1.25e-3", fine.0);
     // Second-order integration: the error per step relative to the motion, e/Δu ∝ Δt², sets
     // Δt ∝ tol^(1/2) and the global error ∝ Δt² ∝ tol: an 8 times smaller tolerance gives an
-    // eighth of the error (measured ÷7.4) with √8 = 2.8 times the steps. Measured ×3.7: the
-    // estimate also holds the projection's noise in a_n, a part of Δa that does not shrink
-    // with Δt, so at small steps e/Δu falls only as Δt and the steps grow up to ×8.
+    // eighth of the error (measured ÷7.0) with √8 = 2.8 times the steps (measured ×2.7; ±20%
+    // allowed for steps split to land on the samples).
     let steps = fine.1 as f64 / coarse.1 as f64;
     let gain = coarse.0 / fine.0;
-    assert!((2.0..8.0).contains(&steps), "steps ×{steps:.2} for a tolerance /8");
+    assert!((2.25..3.4).contains(&steps), "steps ×{steps:.2} for a tolerance /8");
     assert!(gain > 6.0, "error ÷{gain:.2} for a tolerance /8");
 }
 

@@ -11,10 +11,14 @@
 //!
 //! — Δt²/12 Δa for the trapezoidal rule, which integrates a constant acceleration exactly. (For
 //! Bossak the same form is used with its β; the scheme is second order, so the estimate scales
-//! as the error does.) The step's error |e| is the mass-weighted root mean square of |e_I| over
-//! the nodes that carry unknowns, and it is measured against the motion of the same nodes in the
-//! step, |Δu| (the same mean), with a floor for a body at rest — a fraction of the cell size h,
-//! the length the grid resolves:
+//! as the error does.) It is evaluated on the material points, where the state lives: e_p with
+//! a_{p,n+1} = Σ N_I a_{I,n+1} against the point's a_{p,n} — the change of its acceleration
+//! along its path. (On the nodes, against the a_n that P2G projects, the estimate also holds
+//! the projection's noise, a part of Δa that does not shrink with Δt: a vibrating bar then took
+//! ×3.7 the steps for a tolerance ÷8 where √8 = 2.8 is the order's, and 31 rejections.) The
+//! step's error |e| is the mass-weighted root mean square of |e_p|, measured against the points'
+//! motion in the step, |Δu| (the same mean), with a floor for a body at rest — a fraction of the
+//! cell size h, the length the grid resolves:
 //!
 //! ```text
 //!   η = |e| / (tolerance · |Δu| + abs_tolerance · h).

@@ -97,9 +97,8 @@ impl PhaseTimes {
 #[derive(Clone, Debug, Default)]
 pub struct StepReport {
     pub dt: f64,
-    /// Mass-weighted RMS of the nodal local error estimate (β − ⅙) Δt² Δa (m; see
-    /// [`crate::simulation::step_size`]) and of the displacement increment Δu, over the same
-    /// nodes.
+    /// Mass-weighted RMS over the points of the local error estimate (β − ⅙) Δt² Δa (m; see
+    /// [`crate::simulation::step_size`]) and of the displacement increment Δu.
     pub local_error: f64,
     pub increment: f64,
     /// The longest distance a material point travelled in the step (m).
@@ -186,28 +185,68 @@ fn body_forces<const D: usize>(
     forces
 }
 
-/// The mass-weighted root mean squares over the free nodes of the local error estimate
-/// (β − ⅙) Δt² (a_{n+1} − a_n) of the increments `du` (see [`crate::simulation::step_size`]) and
-/// of the increments themselves.
-fn local_error<const D: usize>(eq: &[Equation], nodal: &NodalFields<D>, du: &[[f64; D]], integ: &Integrator) -> (f64, f64) {
-    let (mut sum, mut sum_du, mut mass) = (0.0, 0.0, 0.0);
-    // The numbering is node-major: a node's equations are consecutive.
-    let mut last = u32::MAX;
+/// The mass-weighted root mean squares over the material points of the local error estimate
+/// (β − ⅙) Δt² (a_p,n+1 − a_p,n), the change of each point's acceleration along its path, and of
+/// the points' displacement increments (see [`crate::simulation::step_size`]). `a_new` is
+/// scratch for the nodal accelerations. (The same estimate on the nodes, with the a_n that P2G
+/// projects, holds the projection's noise, which does not shrink with Δt.)
+#[allow(clippy::too_many_arguments)]
+fn local_error<const D: usize>(
+    mesh: &crate::grid::Mesh<D>,
+    located: &Located<D>,
+    particles: &Particles<D>,
+    eq: &[Equation],
+    nodal: &NodalFields<D>,
+    du: &[[f64; D]],
+    integ: &Integrator,
+    a_new: &mut Vec<[f64; D]>,
+) -> (f64, f64) {
+    use rayon::prelude::*;
+    if !integ.dynamic {
+        return (0.0, 0.0);
+    }
+    a_new.clear();
+    a_new.resize(mesh.n_nodes(), [0.0; D]);
     for &(node, c) in eq {
         let (i, c) = (node as usize, c as usize);
-        if c >= D {
-            continue;
-        }
-        let (v, a) = (nodal.v[i][c], nodal.a[i][c]);
-        let e = integ.local_error(a, integ.acceleration(du[i][c], v, a));
-        sum += nodal.mass[i] * e * e;
-        sum_du += nodal.mass[i] * du[i][c] * du[i][c];
-        if node != last {
-            mass += nodal.mass[i];
-            last = node;
+        if c < D {
+            a_new[i][c] = integ.acceleration(du[i][c], nodal.v[i][c], nodal.a[i][c]);
         }
     }
-    if mass > 0.0 { ((sum / mass).sqrt(), (sum_du / mass).sqrt()) } else { (0.0, 0.0) }
+    let a_new = &*a_new;
+    let nne = mesh.kind.nodes();
+    // Per point, then summed in point order: the same sums for any thread count.
+    let terms: Vec<(f64, f64)> = (0..particles.len())
+        .into_par_iter()
+        .map(|p| {
+            let e = located.elem[p] as usize;
+            let nodes = mesh.element(e);
+            let shape = mesh.shape(e, &located.xi[p]);
+            let (mut a, mut d) = ([0.0; D], [0.0; D]);
+            for k in 0..nne {
+                let i = nodes[k] as usize;
+                for c in 0..D {
+                    a[c] += shape.n[k] * a_new[i][c];
+                    d[c] += shape.n[k] * du[i][c];
+                }
+            }
+            let m = particles.mass[p];
+            let (mut ee, mut dd) = (0.0, 0.0);
+            for c in 0..D {
+                let err = integ.local_error(particles.a[p][c], a[c]);
+                ee += err * err;
+                dd += d[c] * d[c];
+            }
+            (m * ee, m * dd)
+        })
+        .collect();
+    let (mut se, mut sd) = (0.0, 0.0);
+    for (e, d) in terms {
+        se += e;
+        sd += d;
+    }
+    let mass = particles.total_mass();
+    if mass > 0.0 { ((se / mass).sqrt(), (sd / mass).sqrt()) } else { (0.0, 0.0) }
 }
 
 /// Advances particles in time; holds every buffer that lives from step to step.
@@ -473,7 +512,8 @@ impl<const D: usize> Stepper<D> {
                 return Err(e);
             }
         };
-        let (local_error, increment) = local_error(&system.eq, &self.nodal, &self.du, &integ);
+        let (local_error, increment) =
+            local_error(mesh, &self.located, particles, &system.eq, &self.nodal, &self.du, &integ, &mut self.a_new);
         if let Some((rel, abs)) = self.error_tolerance {
             let limit = rel * increment + abs;
             if local_error > limit {
