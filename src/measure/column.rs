@@ -12,8 +12,11 @@
 //!   thickness falls to `edge_thickness` (default 10% of h₀). The thickness over a bin is the
 //!   points' reference area in it over the bin width — the depth the material would have at its
 //!   initial density, so a single stray point or a sheet thinner than a cell adds almost nothing.
-//!   Walking out from the centre line (the wall), the edge is the first crossing of the
-//!   threshold, interpolated linearly between bin centres. Unlike the front, which sits in a
+//!   The profile is averaged over ±1 cell (a bin holds a few points, and near the edge the
+//!   deposit thins by a fraction of a millimetre per bin, so the raw profile crosses the
+//!   threshold several times), and the edge is its farthest crossing from the centre line (the
+//!   wall), interpolated linearly between bin centres. (The first crossing of the raw profile
+//!   moved by 2 cm between snapshots of a deposit at rest: −16% on the wall case's edge runout.) Unlike the front, which sits in a
 //!   sheet of the toe thinner than a cell and moves with the time step and the transfer, the
 //!   edge is a property of the resolved deposit — what a ruler on the laboratory deposit reads;
 //! - **maximum height**: the highest point above the base;
@@ -240,12 +243,15 @@ impl ColumnGeometry {
             }
             area[k] += p.volume0[i];
         }
-        let thick = |k: usize| area.get(k).map_or(0.0, |a| a / self.bin);
+        // The moving average over ±1 cell (w bins each side), cut at the centre line.
+        let w = (self.cell / self.bin).round() as usize;
+        let n = area.len() + w + 2;
+        let thick = |k: usize| {
+            let (lo, hi) = (k.saturating_sub(w), k + w);
+            (lo..=hi).map(|j| area.get(j).copied().unwrap_or(0.0)).sum::<f64>() / ((hi - lo + 1) as f64 * self.bin)
+        };
         let t = self.edge_thickness;
-        if thick(0) < t {
-            return None;
-        }
-        let k = (0..).find(|&k| thick(k + 1) < t).unwrap();
+        let k = (0..n).rev().find(|&k| thick(k) >= t)?;
         // Linear between the centres of bins k (at or above the threshold) and k + 1 (below).
         let (a, b) = (thick(k), thick(k + 1));
         let d = (k as f64 + 0.5 + (a - t) / (a - b)) * self.bin;
@@ -384,8 +390,12 @@ mod tests {
         let edge = geo.measure(&p).edge_right.unwrap();
         // Linear interpolation of a linear profile between bin centres: exact up to round-off.
         assert!((edge - 0.255).abs() < 1e-9, "edge {edge}");
-        // A thin sheet (a tenth of the threshold) 0.1 m long beyond, and a stray point far ahead,
-        // move the front but not the edge.
+        // A thin sheet (a tenth of the threshold) 0.1 m long beyond, a stray point far ahead and a
+        // gap of one bin inside the deposit move the front but not the edge.
+        let gap: Vec<usize> = (0..p.len()).filter(|&i| (p.x[i][0] - 0.101).abs() < 1e-9).collect();
+        for &i in &gap {
+            p.x[i][0] = 0.099;
+        }
         for i in 0..50 {
             p.push([0.3 + (i as f64 + 0.5) * w, 0.0005], w * 0.0015, 1000.0, [0.0, 0.0], 0, 0);
         }
