@@ -462,6 +462,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         out.add_row(&r.columns.iter().map(|s| s.as_str()).collect::<Vec<_>>(), r.values)?;
     }
     let halt = opts.until.unwrap_or(f64::INFINITY);
+    let mut last_checkpoint = Instant::now();
     // The halt is reached as Simulation::advance reaches it (within 1e-9 Δt).
     while !(run.at_end() || halt - run.sim.time <= 1e-9 * run.sim.dt) {
         let target = (state.next_snapshot as f64 * every).min(end);
@@ -496,12 +497,19 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
         }
         state.finished = state.rest_time.is_some() || run.at_end();
         state.wall_seconds = wall();
-        // Before the checkpoint: a run resumed from it reads the log back.
-        crate::output::steps::write(&out.path("steps.csv"), &run.sim.log).context("writing steps.csv")?;
-        if run.control.checkpoint {
-            let index = serde_json::to_string(&out.index)?;
-            checkpoint::write(&ck_path, case.fingerprint(), &run.sim.state(), &state, &run.sim.particles, &index)
-                .context("writing checkpoint.bin")?;
+        // Checkpoints (with the step log, which grows with every step) every
+        // `output.checkpoint_every` seconds, and at the end or a halt: a run resumed from any of
+        // them is the same run, so how often they are written only bounds the work a crash loses.
+        let halted = halt - run.sim.time <= 1e-9 * run.sim.dt;
+        if state.finished || halted || last_checkpoint.elapsed().as_secs_f64() >= run.control.checkpoint_every {
+            // Before the checkpoint: a run resumed from it reads the log back.
+            crate::output::steps::write(&out.path("steps.csv"), &run.sim.log).context("writing steps.csv")?;
+            if run.control.checkpoint {
+                let index = serde_json::to_string(&out.index)?;
+                checkpoint::write(&ck_path, case.fingerprint(), &run.sim.state(), &state, &run.sim.particles, &index)
+                    .context("writing checkpoint.bin")?;
+            }
+            last_checkpoint = Instant::now();
         }
         out.write_json("summary.json", &summary(case, &run, &e0, wall(), state.finished, None, state.rest_time))?;
         if at_snapshot {

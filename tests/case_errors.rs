@@ -67,6 +67,7 @@ fn bad_values_name_key_and_value() {
     expect(&["bodies.0.material=\"snd\""], &["bodies[0].material", "snd", "sand"]);
     expect(&["bodies.0.points_per_cell=5"], &["bodies[0].points_per_cell", "5"]);
     expect(&["output.every=-1.0"], &["output.every", "-1.0"]);
+    expect(&["output.checkpoint_every=-5.0"], &["output.checkpoint_every", "-5.0", "≥ 0"]);
     expect(&["solver.adaptive.tolerance=1e-3"], &["solver.adaptive", "only with solver.dt = \"auto\""]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerance=-1e-3"], &["solver.adaptive.tolerance", "-0.001", "positive"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.min=2e-3"], &["solver.adaptive.min", "0.002", "exceeds"]);

@@ -29,6 +29,8 @@ pub struct RunControl {
     pub output_every: f64,
     pub vtu: bool,
     pub checkpoint: bool,
+    /// Wall-clock seconds between checkpoints (0: every snapshot).
+    pub checkpoint_every: f64,
     pub threads: usize,
 }
 
@@ -598,6 +600,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Output and scales.
     let every = s.output.every.unwrap_or(sv.end_time / 20.0);
     c.positive("output.every", every)?;
+    let ce = s.output.checkpoint_every;
+    c.require(ce.is_finite() && ce >= 0.0, "output.checkpoint_every", ce, "must be ≥ 0 (wall-clock seconds)")?;
     let (dt, adaptive) = time_step(&c, sv, every, &model)?;
     let control = RunControl {
         dt,
@@ -607,6 +611,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         output_every: every,
         vtu: s.output.vtu,
         checkpoint: s.output.checkpoint,
+        checkpoint_every: s.output.checkpoint_every,
         threads: sv.threads,
     };
     let particle_fields = s.output.particle_fields.clone().unwrap_or_else(|| ParticleField::ALL.to_vec());

@@ -584,9 +584,13 @@ pub struct OutputSpec {
     /// Write particle and grid VTU snapshots.
     #[serde(default = "yes")]
     pub vtu: bool,
-    /// Write a checkpoint at every snapshot (for `--resume`).
+    /// Write checkpoints (for `--resume`).
     #[serde(default = "yes")]
     pub checkpoint: bool,
+    /// Wall-clock seconds between checkpoints (taken at snapshots; 0: at every snapshot). The
+    /// end of a run and `--until` always write one.
+    #[serde(default = "default_checkpoint_every")]
+    pub checkpoint_every: f64,
     /// Floating-point values in the VTU files: "single" (Float32) or "double".
     #[serde(default)]
     pub precision: Precision,
@@ -601,12 +605,17 @@ pub struct OutputSpec {
     pub grid_fields: Vec<GridField>,
 }
 
+fn default_checkpoint_every() -> f64 {
+    30.0
+}
+
 impl Default for OutputSpec {
     fn default() -> Self {
         Self {
             every: None,
             vtu: true,
             checkpoint: true,
+            checkpoint_every: default_checkpoint_every(),
             precision: Precision::default(),
             compression: Compression::default(),
             particle_fields: None,
