@@ -70,7 +70,7 @@ pub struct StepRecord {
     pub accepted: bool,
     /// Newton iterations (0 for a failed solve).
     pub iterations: usize,
-    /// RMS local error estimate (m; NaN for a failed solve).
+    /// RMS local error estimate (m; NaN for a failed solve and where the error is not controlled).
     pub local_error: f64,
     /// Longest point travel in cells (NaN unless accepted).
     pub travel: f64,

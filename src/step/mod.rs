@@ -98,7 +98,8 @@ impl PhaseTimes {
 pub struct StepReport {
     pub dt: f64,
     /// Mass-weighted RMS over the points of the local error estimate (β − ⅙) Δt² Δa (m; see
-    /// [`crate::simulation::step_size`]) and of the displacement increment Δu.
+    /// [`crate::simulation::step_size`]) and of the displacement increment Δu; NaN unless the
+    /// step's error is controlled ([`Stepper::error_tolerance`]).
     pub local_error: f64,
     pub increment: f64,
     /// The longest distance a material point travelled in the step (m).
@@ -512,8 +513,11 @@ impl<const D: usize> Stepper<D> {
                 return Err(e);
             }
         };
-        let (local_error, increment) =
-            local_error(mesh, &self.located, particles, &system.eq, &self.nodal, &self.du, &integ, &mut self.a_new);
+        // A pass over the points: only where the error is controlled (NaN otherwise).
+        let (local_error, increment) = match self.error_tolerance {
+            Some(_) => local_error(mesh, &self.located, particles, &system.eq, &self.nodal, &self.du, &integ, &mut self.a_new),
+            None => (f64::NAN, f64::NAN),
+        };
         if let Some((rel, abs)) = self.error_tolerance {
             let limit = rel * increment + abs;
             if local_error > limit {
