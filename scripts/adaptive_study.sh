@@ -24,7 +24,7 @@ run() {
   "$T" run "$case" --out "$OUT/$name" --overwrite --quiet "$@" | tail -n 3 || echo "== $name FAILED"
 }
 
-run wall_1e-5 cases/column_collapse_wall.toml
+run wall_1e-5 cases/column_collapse_wall.toml --set solver.dt=1e-5
 run wall_auto cases/column_collapse_wall.toml --set 'solver.dt="auto"'
 run wall_auto_1e-3 cases/column_collapse_wall.toml --set 'solver.dt="auto"' --set solver.adaptive.tolerance=1e-3
 run wall_2e-3 cases/column_collapse_wall.toml --set solver.dt=2e-3
