@@ -318,9 +318,9 @@ mod tests {
         p
     }
 
-    #[test]
-    fn fronts_heights_and_corners_of_a_rectangle() {
-        let geo = ColumnGeometry {
+    /// The seed column's measurement geometry on 4 mm cells: edges ±0.1 m, h₀ = 0.15 m.
+    fn seed_geometry() -> ColumnGeometry {
+        ColumnGeometry {
             left_edge: Some(-0.1),
             right_edge: Some(0.1),
             corners: vec![-0.2, 0.0, 0.3],
@@ -333,7 +333,12 @@ mod tests {
             cell: 0.004,
             axis: None,
             edge_thickness: 0.015,
-        };
+        }
+    }
+
+    #[test]
+    fn fronts_heights_and_corners_of_a_rectangle() {
+        let geo = seed_geometry();
         let mut p = strip(-0.2, 0.25, 0.05, 400);
         // A stray point far ahead (0.01% of the side's mass) must not move the front.
         p.push([0.4, 0.01], 1e-6, 1000.0, [0.0, 0.0], 0, 0);
@@ -362,20 +367,8 @@ mod tests {
 
     #[test]
     fn the_deposit_edge_is_where_the_thickness_falls_to_the_threshold() {
-        let geo = ColumnGeometry {
-            left_edge: None,
-            right_edge: Some(0.1),
-            corners: vec![0.1],
-            base: 0.0,
-            height: 0.15,
-            length: 0.1,
-            bin: 0.002,
-            rest_fraction: 1e-3,
-            corner_points: vec![],
-            cell: 0.004,
-            axis: None,
-            edge_thickness: 0.015,
-        };
+        // Against a wall at x = 0 (no left edge).
+        let geo = ColumnGeometry { left_edge: None, corners: vec![0.1], ..seed_geometry() };
         // A wedge against the wall at x = 0: thickness 0.1 (1 − x/0.3), so 0.015 at x = 0.255 m;
         // 40 points per bin column, each carrying its share of the wedge's area.
         let mut p = Particles::default();
