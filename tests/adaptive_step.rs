@@ -48,7 +48,15 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
     let (reference, _, _) = bar(StepControl::fixed(period / 800.0, 0), &samples);
     let auto = |tolerance: f64| {
         // The absolute floor off: the relative tolerance alone sets the steps.
-        let a = Adaptive { tolerance, abs_tolerance: 1e-12, cell_fraction: 0.5, min: period * 1e-5, max: period / 8.0, cell: 0.05 };
+        let a = Adaptive {
+            tolerance,
+            abs_tolerance: 1e-12,
+            cell_fraction: 0.5,
+            plastic_increment: f64::INFINITY,
+            min: period * 1e-5,
+            max: period / 8.0,
+            cell: 0.05,
+        };
         let (u, steps, rejected) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
         let error = u.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / amplitude;
         eprintln!("tolerance {tolerance:.1e}: {steps} steps ({rejected} rejected), largest tip error {error:.3e} of the amplitude");

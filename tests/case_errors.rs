@@ -72,6 +72,7 @@ fn bad_values_name_key_and_value() {
     expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerance=-1e-3"], &["solver.adaptive.tolerance", "-0.001", "positive"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.min=2e-3"], &["solver.adaptive.min", "0.002", "exceeds"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.max=1e-4"], &["solver.adaptive.max", "0.0001", "below"]);
+    expect(&["solver.dt=\"auto\"", "solver.adaptive.plastic_increment=0.0"], &["solver.adaptive.plastic_increment", "0.0", "positive"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerence=1e-3"], &["solver.adaptive", "unknown field `tolerence`"]);
     expect(&["solver.transfer=\"apic\"", "solver.pic_fraction=0.1"], &["solver.pic_fraction", "0.1", "apic"]);
     expect(&["solver.transfer=\"affine\""], &["solver.transfer", "affine"]);
@@ -253,4 +254,28 @@ fn rigid_bodies_and_load_factors_name_what_is_wrong() {
     assert!(e.contains("both min and max"), "{e}");
     expect(&["boundary.bottom={friction = -0.1}"], &["boundary.bottom", "Friction(-0.1)", "≥ 0"]);
     expect(&["boundary.bottom={friction = \"high\"}"], &["boundary.bottom", "invalid type"]);
+}
+
+#[test]
+fn mu_i_parameters_name_key_and_value() {
+    let bad = |set: &str| -> String {
+        let case = Case::load(Path::new("cases/inclined_flow.toml"), &[set.to_string()]).unwrap();
+        match build::<2>(&case) {
+            Ok(_) => panic!("accepted {set}"),
+            Err(e) => e.to_string(),
+        }
+    };
+    for (set, parts) in [
+        ("materials.beads.mu_2=0.3", &["materials.beads.mu_2", "0.3", "must exceed mu_s"][..]),
+        ("materials.beads.mu_s=-0.1", &["materials.beads.mu_s", "-0.1"][..]),
+        ("materials.beads.i_0=0.0", &["materials.beads.i_0", "positive"][..]),
+        ("materials.beads.grain_diameter=-1e-3", &["materials.beads.grain_diameter", "-0.001"][..]),
+        ("materials.beads.grain_density=1000.0", &["materials.beads.grain_density", "1000", "bulk density 1470"][..]),
+    ] {
+        let e = bad(set);
+        assert!(e.contains("inclined_flow.toml"), "{e}");
+        for p in parts {
+            assert!(e.contains(p), "{set}: '{p}' not in: {e}");
+        }
+    }
 }

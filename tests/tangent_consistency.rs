@@ -76,6 +76,7 @@ fn tangent_error<const D: usize>(kind: ElementKind, material: Material, mixed: b
         mixed,
         stabilization: 1.0,
         ppp: talus::step::PppIntegration::Element,
+        dt: 1.0,
     };
     let nn = mesh.n_nodes();
     // A smooth shear + compression field plus a pressure field.

@@ -7,7 +7,7 @@ use super::{Case, CaseError, footprint};
 use crate::grid::element::quadrature::{HEX_COUNTS, TRIANGLE_COUNTS};
 use crate::grid::{ElementKind, Family, StructuredGrid};
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
-use crate::material::{Law, Material, MohrCoulomb, NeoHookean};
+use crate::material::{Law, Material, MohrCoulomb, MuI, NeoHookean};
 use crate::math::dim::{AXES, side_names};
 use crate::measure::column::ColumnGeometry;
 use crate::model::{Model, SideCondition};
@@ -112,6 +112,10 @@ fn time_step<const D: usize>(
     let tolerance = spec.tolerance.unwrap_or(1e-2);
     let abs_tolerance = spec.abs_tolerance.unwrap_or(1e-4);
     let cell_fraction = spec.cell_fraction.unwrap_or(0.5);
+    if let Some(p) = spec.plastic_increment {
+        c.positive("solver.adaptive.plastic_increment", p)?;
+    }
+    let plastic_increment = spec.plastic_increment.unwrap_or(f64::INFINITY);
     for (key, v) in [
         ("solver.adaptive.tolerance", tolerance),
         ("solver.adaptive.abs_tolerance", abs_tolerance),
@@ -127,7 +131,7 @@ fn time_step<const D: usize>(
         c.require(m >= start, "solver.adaptive.max", m, &format!("is below the first step solver.adaptive.start = {start:e} s"))?;
     }
     c.require(sv.end_time / min <= 1e9, "solver.adaptive.min", min, "allows more than 1e9 steps")?;
-    Ok((start, Some(crate::simulation::Adaptive { tolerance, abs_tolerance, cell_fraction, min, max, cell })))
+    Ok((start, Some(crate::simulation::Adaptive { tolerance, abs_tolerance, cell_fraction, plastic_increment, min, max, cell })))
 }
 
 impl Checker<'_> {
@@ -286,7 +290,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         let (density, youngs, poisson) = match m {
             MaterialSpec::NeoHookean { density, youngs_modulus, poisson_ratio } => (*density, *youngs_modulus, *poisson_ratio),
             MaterialSpec::DruckerPrager { density, youngs_modulus, poisson_ratio, .. }
-            | MaterialSpec::MohrCoulomb { density, youngs_modulus, poisson_ratio, .. } => (*density, *youngs_modulus, *poisson_ratio),
+            | MaterialSpec::MohrCoulomb { density, youngs_modulus, poisson_ratio, .. }
+            | MaterialSpec::MuI { density, youngs_modulus, poisson_ratio, .. } => (*density, *youngs_modulus, *poisson_ratio),
         };
         c.positive(&key("density"), density)?;
         c.positive(&key("youngs_modulus"), youngs)?;
@@ -335,6 +340,22 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             MaterialSpec::MohrCoulomb { friction_angle, friction_coefficient, dilatancy_angle, cohesion, .. } => {
                 let (phi, psi) = strength(friction_angle, friction_coefficient, *dilatancy_angle, *cohesion)?;
                 Law::MohrCoulomb(MohrCoulomb::new(youngs, poisson, phi, psi, *cohesion))
+            }
+            MaterialSpec::MuI { mu_s, mu_2, i_0, grain_diameter, grain_density, .. } => {
+                c.require(mu_s.is_finite() && *mu_s > 0.0, &key("mu_s"), mu_s, "must be > 0 (a friction coefficient)")?;
+                c.require(mu_2.is_finite() && mu_2 > mu_s, &key("mu_2"), mu_2, &format!("must exceed mu_s = {mu_s}"))?;
+                c.positive(&key("i_0"), *i_0)?;
+                c.positive(&key("grain_diameter"), *grain_diameter)?;
+                c.positive(&key("grain_density"), *grain_density)?;
+                c.require(
+                    *grain_density >= density,
+                    &key("grain_density"),
+                    grain_density,
+                    &format!("is below the bulk density {density} (the bulk density is the grains' times the solid fraction)"),
+                )?;
+                let elastic = NeoHookean::from_youngs(youngs, poisson);
+                let (mu_s, mu_2, i_0, grain_diameter, grain_density) = (*mu_s, *mu_2, *i_0, *grain_diameter, *grain_density);
+                Law::MuI(MuI { elastic, mu_s, mu_2, i_0, grain_diameter, grain_density })
             }
         };
         materials.push(Material { name: name.clone(), density, law });

@@ -260,6 +260,24 @@ pub enum MaterialSpec {
         #[serde(default)]
         cohesion: f64,
     },
+    /// The μ(I) rheology of dense granular flow (Jop, Forterre & Pouliquen 2006) on a
+    /// Neo-Hookean skeleton.
+    MuI {
+        /// Bulk density ρ = φ ρ_s (kg/m³).
+        density: f64,
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+        /// Static friction coefficient μ_s.
+        mu_s: f64,
+        /// Limiting friction coefficient μ_2 (> μ_s).
+        mu_2: f64,
+        /// Reference inertial number I_0.
+        i_0: f64,
+        /// Grain diameter d (m).
+        grain_diameter: f64,
+        /// Grain density ρ_s (kg/m³).
+        grain_density: f64,
+    },
 }
 
 impl MaterialSpec {
@@ -269,6 +287,7 @@ impl MaterialSpec {
             MaterialSpec::NeoHookean { .. } => "neo_hookean",
             MaterialSpec::DruckerPrager { .. } => "drucker_prager",
             MaterialSpec::MohrCoulomb { .. } => "mohr_coulomb",
+            MaterialSpec::MuI { .. } => "mu_i",
         }
     }
 }
@@ -539,6 +558,9 @@ pub struct AdaptiveSpec {
     /// Longest travel of a point in one step, in cells (default 0.5).
     #[serde(default)]
     pub cell_fraction: Option<f64>,
+    /// Largest plastic shear increment √2 Δγ of a point in one step (default: no limit).
+    #[serde(default)]
+    pub plastic_increment: Option<f64>,
 }
 
 fn default_formulation() -> Formulation {

@@ -15,11 +15,11 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
     let kin = kinematics(p)?;
     let be_tr = push(&kin.f, &p.history.be);
     let r = if tangent {
-        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, None);
+        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, None, p.dt);
         add_displacement_block(local, D, p.nn, p.volume0, &kin, &r.tau, &t.dtau);
         r
     } else {
-        p.law.update(&be_tr, p.history, None)
+        p.law.update(&be_tr, p.history, None, p.dt)
     };
     add_internal_force(local, D, p.nn, p.volume0, &kin, &r.tau);
     Ok(TrialPoint { f_inc: kin.f, response: r, mean: r.pi_law })

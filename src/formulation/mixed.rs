@@ -75,7 +75,7 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
     let v0 = p.volume0;
     let nd = local.ndof;
     let r = if tangent {
-        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, Some(pi_h));
+        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, Some(pi_h), p.dt);
         add_displacement_block(local, ndn, nn, v0, &kin, &r.tau, &t.dtau);
         for a in 0..nn {
             let col_a = contract(&t.dtau_dp, &kin.grad[a]);
@@ -99,7 +99,7 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
         }
         r
     } else {
-        p.law.update(&be_tr, p.history, Some(pi_h))
+        p.law.update(&be_tr, p.history, Some(pi_h), p.dt)
     };
     add_internal_force(local, ndn, nn, v0, &kin, &r.tau);
     for a in 0..nn {

@@ -66,6 +66,8 @@ pub struct PointInput<'a, const D: usize> {
     pub history: &'a History,
     pub volume0: f64,
     pub law: &'a crate::material::Law,
+    /// The step's Δt (rate-dependent laws).
+    pub dt: f64,
 }
 
 /// The trial state of a point at the current iterate, committed after convergence (the history
@@ -96,10 +98,10 @@ pub fn trial_point<const D: usize>(p: &PointInput<'_, D>, mixed: bool) -> Result
     let be_tr = push(&kin.f, &p.history.be);
     if mixed {
         let pi_h: f64 = (0..p.nn).map(|a| p.shape.n[a] * p.pi[a]).sum();
-        let response = p.law.update(&be_tr, p.history, Some(pi_h));
+        let response = p.law.update(&be_tr, p.history, Some(pi_h), p.dt);
         Ok(TrialPoint { f_inc: kin.f, response, mean: pi_h })
     } else {
-        let response = p.law.update(&be_tr, p.history, None);
+        let response = p.law.update(&be_tr, p.history, None, p.dt);
         Ok(TrialPoint { f_inc: kin.f, response, mean: response.pi_law })
     }
 }

@@ -18,12 +18,14 @@
 pub mod drucker_prager;
 pub mod hencky;
 pub mod mohr_coulomb;
+pub mod mu_i;
 pub mod neo_hookean;
 pub mod transmitted;
 
 use crate::math::tensor::{Mat3, ScalarTangent, Tangent};
 pub use drucker_prager::DruckerPrager;
 pub use mohr_coulomb::MohrCoulomb;
+pub use mu_i::MuI;
 pub use neo_hookean::NeoHookean;
 
 /// History carried by a material point between steps.
@@ -84,11 +86,16 @@ pub struct PointTangent<const D: usize> {
 pub trait ConstitutiveLaw {
     /// Stress update at a trial elastic left Cauchy-Green tensor.
     /// `pressure`: the Kirchhoff mean stress imposed by the mixed formulation, if any.
-    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response;
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dt: f64) -> Response;
 
     /// Stress update and its consistent tangent along the D directions of the kinematics.
-    fn update_with_tangent<const D: usize>(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>)
-    -> (Response, PointTangent<D>);
+    fn update_with_tangent<const D: usize>(
+        &self,
+        be_trial: &Mat3,
+        history: &History,
+        pressure: Option<f64>,
+        dt: f64,
+    ) -> (Response, PointTangent<D>);
 
     /// The history after an accepted update `r` from the trial state `be_trial`.
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History;
@@ -111,6 +118,7 @@ pub enum Law {
     NeoHookean(NeoHookean),
     DruckerPrager(DruckerPrager),
     MohrCoulomb(MohrCoulomb),
+    MuI(MuI),
 }
 
 impl Law {
@@ -119,6 +127,7 @@ impl Law {
             Law::NeoHookean(_) => "neo_hookean",
             Law::DruckerPrager(_) => "drucker_prager",
             Law::MohrCoulomb(_) => "mohr_coulomb",
+            Law::MuI(_) => "mu_i",
         }
     }
 }
@@ -131,6 +140,7 @@ impl Law {
             Law::NeoHookean(l) => l.left_cauchy_green_for(tau),
             Law::DruckerPrager(l) => l.elastic.left_cauchy_green_for(tau),
             Law::MohrCoulomb(l) => l.elastic.left_cauchy_green_for(tau),
+            Law::MuI(l) => l.elastic.left_cauchy_green_for(tau),
         }
     }
 
@@ -140,7 +150,7 @@ impl Law {
     /// inverse, 1e-9 relative).
     pub fn prestressed(&self, tau: &Mat3) -> Result<History, String> {
         let h = History { be: self.elastic_state_for(tau), eps_p: 0.0 };
-        let back = self.update(&h.be, &History::virgin(), None).tau;
+        let back = self.update(&h.be, &History::virgin(), None, f64::INFINITY).tau;
         if (back - tau).norm() > 1e-9 * tau.norm() {
             return Err("lies outside the yield surface".into());
         }
@@ -154,14 +164,15 @@ macro_rules! dispatch {
             Law::NeoHookean($law) => $e,
             Law::DruckerPrager($law) => $e,
             Law::MohrCoulomb($law) => $e,
+            Law::MuI($law) => $e,
         }
     };
 }
 
 impl ConstitutiveLaw for Law {
     #[inline]
-    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
-        dispatch!(self, l => l.update(be_trial, history, pressure))
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dt: f64) -> Response {
+        dispatch!(self, l => l.update(be_trial, history, pressure, dt))
     }
     #[inline]
     fn update_with_tangent<const D: usize>(
@@ -169,8 +180,9 @@ impl ConstitutiveLaw for Law {
         be_trial: &Mat3,
         history: &History,
         pressure: Option<f64>,
+        dt: f64,
     ) -> (Response, PointTangent<D>) {
-        dispatch!(self, l => l.update_with_tangent::<D>(be_trial, history, pressure))
+        dispatch!(self, l => l.update_with_tangent::<D>(be_trial, history, pressure, dt))
     }
     #[inline]
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
@@ -214,16 +226,16 @@ pub(crate) mod testing {
 
     /// Largest relative error between the analytic tangent and central differences of the
     /// stress update, over the in-plane directions (and the pressure, when given).
-    pub fn tangent_error<const D: usize, L: ConstitutiveLaw>(law: &L, be: &Mat3, hist: &History, pressure: Option<f64>) -> f64 {
-        let (r0, t) = law.update_with_tangent::<D>(be, hist, pressure);
+    pub fn tangent_error<const D: usize, L: ConstitutiveLaw>(law: &L, be: &Mat3, hist: &History, pressure: Option<f64>, dt: f64) -> f64 {
+        let (r0, t) = law.update_with_tangent::<D>(be, hist, pressure, dt);
         let scale = norm(&r0.tau).max(law.shear_modulus() * 1e-3);
         let h = 1e-6;
         let mut worst: f64 = 0.0;
         for k in 0..D {
             for l in 0..D {
                 let e = basis(k, l);
-                let rp = law.update(&perturb(be, &e, h), hist, pressure);
-                let rm = law.update(&perturb(be, &e, -h), hist, pressure);
+                let rp = law.update(&perturb(be, &e, h), hist, pressure, dt);
+                let rm = law.update(&perturb(be, &e, -h), hist, pressure, dt);
                 let fd = (rp.tau - rm.tau) / (2.0 * h);
                 worst = worst.max(norm(&(fd - t.dtau.d[k][l])) / scale);
                 let fdp = (rp.pi_law - rm.pi_law) / (2.0 * h);
@@ -232,8 +244,8 @@ pub(crate) mod testing {
         }
         if let Some(p) = pressure {
             let hp = h * scale;
-            let rp = law.update(be, hist, Some(p + hp));
-            let rm = law.update(be, hist, Some(p - hp));
+            let rp = law.update(be, hist, Some(p + hp), dt);
+            let rm = law.update(be, hist, Some(p - hp), dt);
             let fd = (rp.tau - rm.tau) / (2.0 * hp);
             worst = worst.max(norm(&(fd - t.dtau_dp)));
             let fdp = (rp.pi_law - rm.pi_law) / (2.0 * hp);

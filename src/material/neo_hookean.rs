@@ -149,7 +149,7 @@ impl NeoHookean {
 }
 
 impl ConstitutiveLaw for NeoHookean {
-    fn update(&self, be_trial: &Mat3, _history: &History, pressure: Option<f64>) -> Response {
+    fn update(&self, be_trial: &Mat3, _history: &History, pressure: Option<f64>, _dt: f64) -> Response {
         let t = self.trial(be_trial);
         let pi_law = self.bulk * t.theta;
         let pi = pressure.unwrap_or(pi_law);
@@ -161,8 +161,9 @@ impl ConstitutiveLaw for NeoHookean {
         be_trial: &Mat3,
         history: &History,
         pressure: Option<f64>,
+        _dt: f64,
     ) -> (Response, PointTangent<D>) {
-        let r = self.update(be_trial, history, pressure);
+        let r = self.update(be_trial, history, pressure, _dt);
         let t = self.trial(be_trial);
         let vol = if pressure.is_some() { 0.0 } else { self.bulk };
         let mut dtau = Tangent::zeros();
@@ -221,14 +222,14 @@ mod tests {
         // and large (stretch 1.6, shear 0.9) states alike, and a geostatic stress back.
         let nh = law();
         for b in states() {
-            let tau = nh.update(&b, &History::virgin(), None).tau;
+            let tau = nh.update(&b, &History::virgin(), None, 1.0).tau;
             let back = nh.left_cauchy_green_for(&tau);
             assert!((back - b).norm() <= 1e-12 * b.norm(), "{b} -> {back}");
         }
         let sv = -3.0e3;
         let tau = Mat3::from_diagonal(&nalgebra::Vector3::new(0.5 * sv, sv, 0.5 * sv));
         let b = nh.left_cauchy_green_for(&tau);
-        let again = nh.update(&b, &History::virgin(), None).tau;
+        let again = nh.update(&b, &History::virgin(), None, 1.0).tau;
         assert!((again - tau).norm() <= 1e-12 * tau.norm(), "{tau} -> {again}");
     }
 
@@ -238,7 +239,7 @@ mod tests {
         // Central differences with h = 1e-6 are accurate to ~1e-10 relative.
         let nh = law();
         for b in states() {
-            let tau = nh.update(&b, &History::virgin(), None).tau;
+            let tau = nh.update(&b, &History::virgin(), None, 1.0).tau;
             for k in 0..3 {
                 for l in 0..3 {
                     let e = basis(k, l);
@@ -254,17 +255,17 @@ mod tests {
     fn tangent_matches_central_differences() {
         let nh = law();
         for b in states() {
-            let e = tangent_error::<2, _>(&nh, &b, &History::virgin(), None);
+            let e = tangent_error::<2, _>(&nh, &b, &History::virgin(), None, 1.0);
             assert!(e < 1e-6, "irreducible tangent error {e}");
-            let e = tangent_error::<2, _>(&nh, &b, &History::virgin(), Some(-3.0e3));
+            let e = tangent_error::<2, _>(&nh, &b, &History::virgin(), Some(-3.0e3), 1.0);
             assert!(e < 1e-6, "mixed tangent error {e}");
         }
         // Full 3D states (out-of-plane shear and stretch), along all nine directions.
         for f in [[[1.1, 0.2, -0.1], [-0.05, 0.93, 0.15], [0.2, 0.0, 1.05]], [[0.8, -0.3, 0.0], [0.1, 1.2, 0.3], [-0.2, 0.1, 0.9]]] {
             let b = push(&embed(&f), &eye());
-            let e = tangent_error::<3, _>(&nh, &b, &History::virgin(), None);
+            let e = tangent_error::<3, _>(&nh, &b, &History::virgin(), None, 1.0);
             assert!(e < 1e-6, "3D irreducible tangent error {e}");
-            let e = tangent_error::<3, _>(&nh, &b, &History::virgin(), Some(-3.0e3));
+            let e = tangent_error::<3, _>(&nh, &b, &History::virgin(), Some(-3.0e3), 1.0);
             assert!(e < 1e-6, "3D mixed tangent error {e}");
         }
     }
@@ -294,7 +295,7 @@ mod tests {
         let nh = law();
         let eps = 1e-7;
         let b = push(&embed(&[[1.0, 0.0], [0.0, 1.0 + eps]]), &eye());
-        let tau = nh.update(&b, &History::virgin(), None).tau;
+        let tau = nh.update(&b, &History::virgin(), None, 1.0).tau;
         let m = nh.bulk + 4.0 * nh.shear / 3.0;
         let lam = nh.bulk - 2.0 * nh.shear / 3.0;
         assert!((tau[(1, 1)] / eps - m).abs() < 1e-5 * m);

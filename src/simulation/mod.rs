@@ -233,6 +233,7 @@ impl<const D: usize> Simulation<D> {
                                 error: report.local_error,
                                 increment: report.increment,
                                 travel: report.travel,
+                                plastic: report.plastic,
                                 iterations: report.newton.iterations,
                                 max_iterations: self.stepper.settings.max_iterations,
                             },
@@ -262,7 +263,7 @@ impl<const D: usize> Simulation<D> {
                 }
                 Err(StepError::Inaccurate { error, increment, iterations, .. }) if adaptive.is_some() => {
                     let a = adaptive.unwrap();
-                    let o = step_size::Outcome { dt, error, increment, travel: 0.0, iterations, max_iterations: 0 };
+                    let o = step_size::Outcome { dt, error, increment, travel: 0.0, plastic: 0.0, iterations, max_iterations: 0 };
                     let (next, reason) = a.after_rejection(&o);
                     self.stats.rejected_steps += 1;
                     self.dt = next;

@@ -36,6 +36,10 @@
 //! - `cell_fraction` · h / d_max, with d_max the longest distance a material point travelled in
 //!   the step (the cells): a point that crosses several cells in one step moves through a grid
 //!   that the step's linearisation never saw,
+//! - `plastic_increment` · Δt / γ_p,max, with γ_p,max = √2 Δγ the largest plastic shear increment
+//!   of a point in the step (off unless set): the return takes a step's whole shear as one
+//!   elastic trial, and its stress direction errs by O(γ_p) — first order, which a
+//!   rate-dependent law turns into an error of the flow (docs/verification.md, μ(I)),
 //! - 0.7 Δt when Newton needed more than ⌈0.6 n_max⌉ iterations, Δt when more than ⌈0.4 n_max⌉
 //!   (Newton: a step that nearly fails is the step before a cut),
 //! - 2 Δt (growth), and `max`;
@@ -54,6 +58,8 @@ pub struct Adaptive {
     pub abs_tolerance: f64,
     /// Longest travel of a point per step, in cells.
     pub cell_fraction: f64,
+    /// Largest plastic shear increment √2 Δγ of a point per step (∞: no limit).
+    pub plastic_increment: f64,
     pub min: f64,
     pub max: f64,
     /// Cell size h (m).
@@ -67,6 +73,8 @@ pub enum Reason {
     Error,
     /// The points' travel in cells set it.
     Cells,
+    /// The largest plastic shear increment set it.
+    Plastic,
     /// Newton needed many iterations.
     Newton,
     /// The growth cap (×2 per step) set it: every estimate allowed more.
@@ -88,6 +96,7 @@ impl Reason {
         match self {
             Reason::Error => "error",
             Reason::Cells => "cells",
+            Reason::Plastic => "plastic",
             Reason::Newton => "newton",
             Reason::Growth => "growth",
             Reason::Max => "max",
@@ -109,6 +118,8 @@ pub struct Outcome {
     pub increment: f64,
     /// Longest point travel (m).
     pub travel: f64,
+    /// Largest plastic shear increment √2 Δγ of a point.
+    pub plastic: f64,
     pub iterations: usize,
     pub max_iterations: usize,
 }
@@ -161,6 +172,9 @@ impl Adaptive {
         if o.travel > 0.0 {
             candidates.push((o.dt * self.cell_fraction * self.cell / o.travel, Reason::Cells));
         }
+        if o.plastic > 0.0 && self.plastic_increment.is_finite() {
+            candidates.push((o.dt * self.plastic_increment / o.plastic, Reason::Plastic));
+        }
         let (n, max) = (o.iterations as f64, o.max_iterations as f64);
         if n > (0.6 * max).ceil() {
             candidates.push((base * 0.7, Reason::Newton));
@@ -188,12 +202,12 @@ mod tests {
     use super::*;
 
     fn control() -> Adaptive {
-        Adaptive { tolerance: 1e-2, abs_tolerance: 1e-3, cell_fraction: 0.5, min: 1e-6, max: 1e-2, cell: 0.01 }
+        Adaptive { tolerance: 1e-2, abs_tolerance: 1e-3, cell_fraction: 0.5, plastic_increment: 0.02, min: 1e-6, max: 1e-2, cell: 0.01 }
     }
 
     /// A step of increment 1 mm and error `error` (m); allowed: 1e-2 × 1e-3 + 1e-3 × 0.01 = 2e-5 m.
     fn outcome(dt: f64, error: f64) -> Outcome {
-        Outcome { dt, error, increment: 1e-3, travel: 0.0, iterations: 3, max_iterations: 20 }
+        Outcome { dt, error, increment: 1e-3, travel: 0.0, plastic: 0.0, iterations: 3, max_iterations: 20 }
     }
 
     const ALLOWED: f64 = 2e-5;
@@ -239,6 +253,11 @@ mod tests {
         // A point travelled one cell: the next step moves it half a cell.
         let o = Outcome { travel: 0.01, ..outcome(1e-3, 0.0) };
         assert_eq!(c.next(1e-3, &o), (0.5e-3, Reason::Cells));
+        // A point sheared plastically by 0.05: the next step shears it by 0.02.
+        let o = Outcome { plastic: 0.05, ..outcome(1e-3, 0.0) };
+        assert_eq!(c.next(1e-3, &o), (0.4e-3, Reason::Plastic));
+        let off = Adaptive { plastic_increment: f64::INFINITY, ..control() };
+        assert_eq!(off.next(1e-3, &o).1, Reason::Growth);
         let o = Outcome { iterations: 13, ..outcome(1e-3, 0.0) };
         assert_eq!(c.next(1e-3, &o).1, Reason::Newton);
         assert!((c.next(1e-3, &o).0 - 0.7e-3).abs() < 1e-15);

@@ -39,6 +39,8 @@ pub struct AssemblyInput<'a, const D: usize> {
     /// PPP factor (α = stabilization / G).
     pub stabilization: f64,
     pub ppp: PppIntegration,
+    /// The step's Δt, for rate-dependent laws.
+    pub dt: f64,
 }
 
 /// The first point (in assembly order) whose element the increments invert.
@@ -258,6 +260,7 @@ fn element<const D: usize>(
             history: &ps.history[p],
             volume0: ps.volume0[p],
             law: &inp.materials[ps.material[p] as usize].law,
+            dt: inp.dt,
         };
         let added =
             if inp.mixed { mixed::add_point(&input, tangent, &mut local) } else { irreducible::add_point(&input, tangent, &mut local) };

@@ -19,7 +19,7 @@ use super::settings::Transfer;
 use super::time_scheme::Integrator;
 use crate::formulation::{PointInput, trial_point};
 use crate::grid::MAX_NODES;
-use crate::material::ConstitutiveLaw;
+use crate::material::{ConstitutiveLaw, Regime};
 use crate::math::tensor::push;
 use crate::model::Model;
 use crate::particles::Particles;
@@ -27,7 +27,8 @@ use rayon::prelude::*;
 
 /// Commit the converged increments `du` (and, mixed, the nodal pressures `pi`). Each point's
 /// trial state is recomputed from them ([`trial_point`]: the numbers of the converged
-/// assembly). Returns the longest distance a point travelled (m).
+/// assembly). Returns the longest distance a point travelled (m) and the largest plastic shear
+/// increment √2 Δγ of a yielding point.
 #[allow(clippy::too_many_arguments)]
 pub fn g2p<const D: usize>(
     model: &Model<D>,
@@ -40,12 +41,12 @@ pub fn g2p<const D: usize>(
     transfer: Transfer,
     pic: f64,
     integ: &Integrator,
-) -> f64 {
+) -> (f64, f64) {
     let mesh = &model.mesh;
     let nne = mesh.kind.nodes();
     let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, volume0, .. } = particles;
     let (material, volume0) = (&*material, &*volume0);
-    (x, u, v, a, f, history, stress, mean_stress, regime)
+    let (travel2, plastic) = (x, u, v, a, f, history, stress, mean_stress, regime)
         .into_par_iter()
         .enumerate()
         .map(|(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
@@ -58,7 +59,7 @@ pub fn g2p<const D: usize>(
                 du_e[k] = du[nodes[k] as usize];
                 pi_e[k] = pi.map_or(0.0, |pi| pi[nodes[k] as usize]);
             }
-            let input = PointInput { nn: nne, shape: &shape, du: &du_e, pi: &pi_e, history: h, volume0: volume0[p], law };
+            let input = PointInput { nn: nne, shape: &shape, du: &du_e, pi: &pi_e, history: h, volume0: volume0[p], law, dt: integ.dt };
             let t = trial_point(&input, pi.is_some()).expect("the converged iterate was assembled from these numbers");
             let n = &shape.n;
             let mut d = [0.0; D];
@@ -89,9 +90,11 @@ pub fn g2p<const D: usize>(
             *st = t.response.tau / f_new.determinant();
             *mean = t.mean;
             *reg = t.response.regime as u8;
-            crate::math::dim::dot(&d, &d)
+            let yielding = matches!(t.response.regime, Regime::Plastic | Regime::Edge);
+            (crate::math::dim::dot(&d, &d), if yielding { std::f64::consts::SQRT_2 * t.response.dgamma } else { 0.0 })
         })
-        // The largest of the squared distances: exact in any order, so the same for any thread count.
-        .reduce(|| 0.0, f64::max)
-        .sqrt()
+        // The largest squared distance and plastic increment: exact in any order, so the same for
+        // any thread count.
+        .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)));
+    (travel2.sqrt(), plastic)
 }

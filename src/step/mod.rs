@@ -104,6 +104,9 @@ pub struct StepReport {
     pub increment: f64,
     /// The longest distance a material point travelled in the step (m).
     pub travel: f64,
+    /// The largest plastic shear increment √2 Δγ of a point in the step (yielding points, not
+    /// those at a stress-free apex).
+    pub plastic: f64,
     pub newton: newton::NewtonReport,
     /// Free equations of the step.
     pub unknowns: usize,
@@ -492,6 +495,7 @@ impl<const D: usize> Stepper<D> {
                 mixed,
                 stabilization: self.settings.stabilization,
                 ppp: self.settings.ppp,
+                dt: integ.dt,
             },
             pattern: &system.pattern,
             eq: &system.eq,
@@ -567,7 +571,7 @@ impl<const D: usize> Stepper<D> {
                 }
             }
         }
-        let travel = g2p::g2p(
+        let (travel, plastic) = g2p::g2p(
             model,
             particles,
             &self.located,
@@ -593,6 +597,7 @@ impl<const D: usize> Stepper<D> {
             local_error,
             increment,
             travel,
+            plastic,
             newton: report,
             unknowns: system.pattern.n,
             active_nodes: self.nodal.active.iter().filter(|&&a| a).count(),

@@ -80,7 +80,7 @@ impl DruckerPrager {
 }
 
 impl ConstitutiveLaw for DruckerPrager {
-    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>) -> Response {
+    fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, _dt: f64) -> Response {
         let cone = self.cone();
         let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));
         let st = cone.return_map(be_trial, history.eps_p, transmitted.map(|t| t.0));
@@ -96,6 +96,7 @@ impl ConstitutiveLaw for DruckerPrager {
         be_trial: &Mat3,
         history: &History,
         pressure: Option<f64>,
+        _dt: f64,
     ) -> (Response, PointTangent<D>) {
         let cone = self.cone();
         let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));

@@ -167,9 +167,7 @@ impl Cone<'_> {
             Branch::Cone => {
                 let nds = ddot(&st.n, &d.ds);
                 let ddg = (nds + SQRT3 * self.yield_criterion.mu * dpi - 2.0 * st.dgamma * d.dmu_bar) / st.denom;
-                let dn = (d.ds - st.n * nds) / st.s_tr_norm;
-                let ds = d.ds - st.n * (2.0 * (d.dmu_bar * st.dgamma + mu_bar * ddg)) - dn * (2.0 * mu_bar * st.dgamma);
-                (ds, ddg)
+                (radial_return_derivative(st.n, st.s_tr_norm, mu_bar, st.dgamma, d, ddg), ddg)
             }
             Branch::Apex => {
                 let nds = ddot(&st.n, &d.ds);
@@ -188,13 +186,27 @@ impl Cone<'_> {
         if elastic {
             return (*be_trial, eps_new);
         }
-        let shat = s / self.elastic.shear;
-        let bbar = shat + eye() * unit_determinant_shift(&shat, 1.0);
         let _ = pi_law;
         // Jᵉ keeps the opening (see the module notes): θ = θ_tr − √3 μ_ψ Δγ, capped or not.
         let theta = crate::math::tensor::volumetric_split(be_trial).0 - SQRT3 * self.dilatancy * dgamma;
-        (bbar * (2.0 / 3.0 * theta).exp(), eps_new)
+        (elastic_state(self.elastic, s, theta), eps_new)
     }
+}
+
+/// The elastic left Cauchy-Green tensor of a returned state: bᵉ = Jᵉ^(2/3) b̄ᵉ with
+/// b̄ᵉ = s/G + x I, det b̄ᵉ = 1, and ln Jᵉ = θ.
+pub fn elastic_state(elastic: &NeoHookean, s: &Mat3, theta: f64) -> Mat3 {
+    let shat = s / elastic.shear;
+    let bbar = shat + eye() * unit_determinant_shift(&shat, 1.0);
+    bbar * (2.0 / 3.0 * theta).exp()
+}
+
+/// δs of a radial return s = s_tr − 2 μ̄ Δγ n along a direction with trial derivative `d` and
+/// plastic-multiplier change δΔγ: δs_tr − 2 (δμ̄ Δγ + μ̄ δΔγ) n − 2 μ̄ Δγ δn, where
+/// δn = (δs_tr − (n:δs_tr) n)/‖s_tr‖.
+pub fn radial_return_derivative(n: Mat3, s_tr_norm: f64, mu_bar: f64, dgamma: f64, d: &ElasticTrialDerivative, ddgamma: f64) -> Mat3 {
+    let dn = (d.ds - n * ddot(&n, &d.ds)) / s_tr_norm;
+    d.ds - n * (2.0 * (d.dmu_bar * dgamma + mu_bar * ddgamma)) - dn * (2.0 * mu_bar * dgamma)
 }
 
 /// x such that det(ŝ + x I) = 1 for a deviatoric ŝ: x³ − ½‖ŝ‖² x + det ŝ − 1 = 0, by Newton

@@ -49,7 +49,7 @@ proptest! {
         let dp = with(kappa, h, psi);
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
         let hist = History { be: eye(), eps_p };
-        let r = dp.update(&be, &hist, None);
+        let r = dp.update(&be, &hist, None, 1.0);
         prop_assert!(r.tau.iter().all(|v| v.is_finite()));
         let f = yield_value(&dp, &r.tau, committed(&dp, &be, &hist, &r).eps_p);
         let scale = f_scale(&dp, &r.tau, kappa);
@@ -77,7 +77,7 @@ proptest! {
     ) {
         let dp = with(kappa, 0.0, 0.0);
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
-        let r = dp.update(&be, &History::virgin(), Some(pi));
+        let r = dp.update(&be, &History::virgin(), Some(pi), 1.0);
         // The point yields with and transmits π_t (= π_h unless capped or relieved by opening).
         let (pt, _, _) = dp.transmitted(&be, &History::virgin(), pi);
         prop_assert!(pt <= dp.yield_criterion.apex_pressure(kappa) + 1e-12);
@@ -101,7 +101,7 @@ proptest! {
     ) {
         let dp = seed_sand();
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
-        let r = dp.update(&be, &History::virgin(), None);
+        let r = dp.update(&be, &History::virgin(), None, 1.0);
         if r.regime == Regime::Plastic {
             let h = committed(&dp, &be, &History::virgin(), &r);
             let rel = (h.be.determinant() / be.determinant() - 1.0).abs();
@@ -123,8 +123,8 @@ proptest! {
         let be = b_of([[1.0 + a, b], [c, 1.0 + d]]);
         let q = embed(&[[angle.cos(), -angle.sin()], [angle.sin(), angle.cos()]]);
         let hist = History { be: eye(), eps_p: 0.01 };
-        let r = dp.update(&be, &hist, pressure);
-        let rq = dp.update(&push(&q, &be), &hist, pressure);
+        let r = dp.update(&be, &hist, pressure, 1.0);
+        let rq = dp.update(&push(&q, &be), &hist, pressure, 1.0);
         let scale = norm(&r.tau) + 1.0;
         prop_assert!(norm(&(rq.tau - push(&q, &r.tau))) < 1e-10 * scale);
         prop_assert!((rq.tau.trace() - r.tau.trace()).abs() < 1e-10 * scale);
@@ -160,11 +160,11 @@ fn tangent_matches_central_differences_in_every_regime() {
     for (lname, dp) in laws {
         for (name, be, p, regime) in regime_states() {
             let hist = History { be: eye(), eps_p: 0.02 };
-            let r = dp.update(&be, &hist, p);
+            let r = dp.update(&be, &hist, p, 1.0);
             if lname == "seed" {
                 assert_eq!(r.regime, regime, "{name}: unexpected regime");
             }
-            let e = tangent_error::<2, _>(&dp, &be, &hist, p);
+            let e = tangent_error::<2, _>(&dp, &be, &hist, p, 1.0);
             assert!(e < 1e-6, "{lname}/{name} ({:?}): tangent error {e}", r.regime);
         }
         // Full 3D trial states (out-of-plane shear), in the elastic, cone and apex regimes,
@@ -178,8 +178,8 @@ fn tangent_matches_central_differences_in_every_regime() {
         ];
         for (be, p) in states3 {
             let hist = History { be: eye(), eps_p: 0.02 };
-            let r = dp.update(&be, &hist, p);
-            let e = tangent_error::<3, _>(&dp, &be, &hist, p);
+            let r = dp.update(&be, &hist, p, 1.0);
+            let e = tangent_error::<3, _>(&dp, &be, &hist, p, 1.0);
             assert!(e < 1e-6, "{lname}/3D ({:?}): tangent error {e}", r.regime);
         }
     }
@@ -192,7 +192,7 @@ fn cohesionless_tension_is_stress_free_and_remembered() {
     // less than its opening, and carries compression only once it has closed.
     let dp = seed_sand();
     let be = b_of([[1.05, 0.1], [0.0, 1.03]]);
-    let r = dp.update(&be, &History::virgin(), None);
+    let r = dp.update(&be, &History::virgin(), None, 1.0);
     assert_eq!(r.regime, Regime::Apex);
     assert!(norm(&r.tau) < 1e-12, "τ = {}", r.tau);
     let h = committed(&dp, &be, &History::virgin(), &r);
@@ -200,7 +200,7 @@ fn cohesionless_tension_is_stress_free_and_remembered() {
     assert!(h.eps_p > 0.0);
     let closing = |lambda: f64| {
         let f = embed(&[[1.0, 0.0], [0.0, lambda]]);
-        dp.update(&push(&f, &h.be), &h, None).tau.trace() / 3.0
+        dp.update(&push(&f, &h.be), &h, None, 1.0).tau.trace() / 3.0
     };
     assert_eq!(closing(0.99), 0.0, "compressed by 1% of a 8% opening: still open");
     assert!(closing(0.9) < 0.0, "compressed beyond the opening: in contact again");
@@ -226,7 +226,7 @@ fn simple_shear_reaches_the_limit_stress() {
         for _ in 0..1500 {
             let f = embed(&[[1.0, dgamma], [0.0, 1.0]]);
             let be_tr = push(&f, &hist.be);
-            let r = dp.update(&be_tr, &hist, None);
+            let r = dp.update(&be_tr, &hist, None, 1.0);
             hist = committed(&dp, &be_tr, &hist, &r);
             tau = r.tau;
             be = hist.be;

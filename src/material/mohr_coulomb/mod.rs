@@ -160,7 +160,7 @@ impl MohrCoulomb {
 }
 
 impl ConstitutiveLaw for MohrCoulomb {
-    fn update(&self, be_trial: &Mat3, _history: &History, pressure: Option<f64>) -> Response {
+    fn update(&self, be_trial: &Mat3, _history: &History, pressure: Option<f64>, _dt: f64) -> Response {
         self.response(&self.evaluate(be_trial, pressure))
     }
 
@@ -169,6 +169,7 @@ impl ConstitutiveLaw for MohrCoulomb {
         be_trial: &Mat3,
         _history: &History,
         pressure: Option<f64>,
+        _dt: f64,
     ) -> (Response, PointTangent<D>) {
         let u = self.evaluate(be_trial, pressure);
         let (c, dpi, dtau_dp, dpi_law_dp) = self.principal_tangent(&u);

@@ -50,7 +50,7 @@ proptest! {
     ) {
         let mc = with(c, psi);
         let be = b_principal([e1, e2, e3], a, b);
-        let r = mc.update(&be, &History::virgin(), pressure);
+        let r = mc.update(&be, &History::virgin(), pressure, 1.0);
         prop_assert!(r.tau.iter().all(|v| v.is_finite()));
         let s = principal(&r.tau);
         let f = mc.hexagon.value(&s);
@@ -111,15 +111,15 @@ fn consistent_tangent_matches_finite_differences() {
     for (lname, mc) in [("seed", seed_sand()), ("cohesive", with(800.0, 0.0)), ("dilatant", with(300.0, 15.0))] {
         for (name, be, p) in regime_states() {
             let hist = History::virgin();
-            let r = mc.update(&be, &hist, p);
-            let e2 = tangent_error::<2, _>(&mc, &be, &hist, p);
-            let e3 = tangent_error::<3, _>(&mc, &be, &hist, p);
+            let r = mc.update(&be, &hist, p, 1.0);
+            let e2 = tangent_error::<2, _>(&mc, &be, &hist, p, 1.0);
+            let e3 = tangent_error::<3, _>(&mc, &be, &hist, p, 1.0);
             assert!(e2 < 1e-6 && e3 < 1e-6, "{lname}/{name} ({:?}): tangent error {e2:.2e} / {e3:.2e}", r.regime);
         }
     }
     // The seed sand's states reach the branches they are named after.
     let mc = seed_sand();
-    let regimes: Vec<Regime> = regime_states().iter().map(|(_, be, p)| mc.update(be, &History::virgin(), *p).regime).collect();
+    let regimes: Vec<Regime> = regime_states().iter().map(|(_, be, p)| mc.update(be, &History::virgin(), *p, 1.0).regime).collect();
     use Regime::*;
     assert_eq!(regimes, vec![Elastic, Plastic, Plastic, Edge, Edge, Edge, Apex, Plastic, Edge, Apex]);
 }
@@ -138,8 +138,8 @@ fn triaxial_strengths_are_the_closed_form_ones() {
         let dp = DruckerPrager::new(200e3, 0.29, 0.633f64.atan(), 0.0, 0.0);
         let (sp, cp) = (mc.hexagon.sin_phi, (1.0 - mc.hexagon.sin_phi.powi(2)).sqrt());
         let pi = -5e3;
-        let comp = mc.update(&b_principal([0.04, 0.04, -0.1], 0.3, 0.0), &History::virgin(), Some(pi));
-        let ext = mc.update(&b_principal([0.1, -0.06, -0.06], 0.3, 0.0), &History::virgin(), Some(pi));
+        let comp = mc.update(&b_principal([0.04, 0.04, -0.1], 0.3, 0.0), &History::virgin(), Some(pi), 1.0);
+        let ext = mc.update(&b_principal([0.1, -0.06, -0.06], 0.3, 0.0), &History::virgin(), Some(pi), 1.0);
         assert_eq!((comp.regime, ext.regime), (Regime::Edge, Regime::Edge));
         let s_comp = 2.0 * (c * cp - pi * sp) / (3.0 - sp);
         let s_ext = 2.0 * (c * cp - pi * sp) / (3.0 + sp);
@@ -149,9 +149,9 @@ fn triaxial_strengths_are_the_closed_form_ones() {
         assert!((sc[0] - s_comp).abs() < tol && (sc[2] + 2.0 * s_comp).abs() < tol, "compression {sc:?} vs {s_comp}");
         assert!((se[0] - 2.0 * s_ext).abs() < tol && (se[2] + s_ext).abs() < tol, "extension {se:?} vs {s_ext}");
         if c == 0.0 {
-            let dpe = dp.update(&b_principal([0.1, -0.06, -0.06], 0.3, 0.0), &History::virgin(), Some(pi));
+            let dpe = dp.update(&b_principal([0.1, -0.06, -0.06], 0.3, 0.0), &History::virgin(), Some(pi), 1.0);
             assert!((dev(&dpe.tau).norm() - dev(&ext.tau).norm()).abs() < tol, "DP and MC differ in extension");
-            let dpc = dp.update(&b_principal([0.04, 0.04, -0.1], 0.3, 0.0), &History::virgin(), Some(pi));
+            let dpc = dp.update(&b_principal([0.04, 0.04, -0.1], 0.3, 0.0), &History::virgin(), Some(pi), 1.0);
             let ratio = dev(&comp.tau).norm() / dev(&dpc.tau).norm();
             assert!((ratio - (3.0 + sp) / (3.0 - sp)).abs() < 1e-10, "compression ratio {ratio}");
         }
@@ -176,7 +176,7 @@ fn plane_strain_simple_shear_reaches_the_coulomb_limit() {
         let mut tau = Mat3::zeros();
         for _ in 0..1500 {
             let be_tr = push(&embed(&[[1.0, 2e-3], [0.0, 1.0]]), &hist.be);
-            let r = mc.update(&be_tr, &hist, None);
+            let r = mc.update(&be_tr, &hist, None, 1.0);
             hist = mc.commit(&be_tr, &hist, &r);
             tau = r.tau;
         }
@@ -200,12 +200,12 @@ fn cohesionless_tension_is_stress_free_and_remembered() {
     // remembered (Jᵉ = J = 1.0815), the point carries compression only once it has closed.
     let mc = seed_sand();
     let be = push(&embed(&[[1.05, 0.1], [0.0, 1.03]]), &eye());
-    let r = mc.update(&be, &History::virgin(), None);
+    let r = mc.update(&be, &History::virgin(), None, 1.0);
     assert_eq!(r.regime, Regime::Apex);
     assert!(r.tau.norm() < 1e-12, "τ = {}", r.tau);
     let h = mc.commit(&be, &History::virgin(), &r);
     assert!((h.be.determinant().sqrt() - 1.05 * 1.03).abs() < 1e-12, "Jᵉ = {}", h.be.determinant().sqrt());
-    let closing = |l: f64| mc.update(&push(&embed(&[[1.0, 0.0], [0.0, l]]), &h.be), &h, None).tau.trace() / 3.0;
+    let closing = |l: f64| mc.update(&push(&embed(&[[1.0, 0.0], [0.0, l]]), &h.be), &h, None, 1.0).tau.trace() / 3.0;
     assert_eq!(closing(0.99), 0.0, "compressed by 1% of an 8% opening: still open");
     assert!(closing(0.9) < 0.0, "compressed beyond the opening: in contact again");
 }
@@ -216,7 +216,7 @@ fn elastic_energy_is_the_potential_of_the_stress() {
     // spatial velocity gradient), central differences, h = 1e-6: agreement to O(h²).
     let mc = with(2e3, 0.0);
     let be = b_principal([0.004, -0.003, -0.006], 0.3, 0.5);
-    let r = mc.update(&be, &History::virgin(), None);
+    let r = mc.update(&be, &History::virgin(), None, 1.0);
     assert_eq!(r.regime, Regime::Elastic);
     for k in 0..3 {
         for l in 0..3 {

@@ -1,0 +1,86 @@
+//! Steady granular flow down a rough incline with the μ(I) rheology (issue 11): the layer of
+//! `cases/inclined_flow.toml`, released from rest, against the Bagnold profile of μ(I).
+
+use std::path::Path;
+use talus::material::Law;
+use talus::simulation::Simulation;
+
+/// Relative RMS difference between the points' velocities along the slope and the closed-form
+/// steady profile, after `times` (s) in turn, for the case with `overrides`.
+///
+/// Steady flow of an infinite layer of depth H: σ_xy = ρ g sin θ (H − y), p = ρ g cos θ (H − y),
+/// so μ(I) = tan θ everywhere, I = I_θ = I_0 (tan θ − μ_s)/(μ_2 − tan θ), and
+/// γ̇ = du/dy = I_θ √(p/ρ_s)/d integrates to
+/// u(y) = (2/3) (I_θ/d) √(ρ g cos θ/ρ_s) [H^{3/2} − (H − y)^{3/2}].
+fn profile_errors(overrides: &[String], times: &[f64]) -> Vec<f64> {
+    let case = talus::case::Case::load(Path::new("cases/inclined_flow.toml"), overrides).unwrap();
+    let b = talus::case::build::<2>(&case).unwrap();
+    let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
+    let Law::MuI(law) = sim.model.materials[0].law else { unreachable!() };
+    let rho = sim.model.materials[0].density;
+    let g = sim.model.gravity;
+    let gn = (g[0] * g[0] + g[1] * g[1]).sqrt();
+    let (tan, cos) = (-g[0] / g[1], -g[1] / gn);
+    let depth: f64 = 0.02;
+    let k = 2.0 / 3.0 * law.inertial_number_at(tan) / law.grain_diameter * (rho * gn * cos / law.grain_density).sqrt();
+    let exact = |y: f64| k * (depth.powf(1.5) - (depth - y).max(0.0).powf(1.5));
+    times
+        .iter()
+        .map(|&t| {
+            sim.advance_to(t, &mut ()).unwrap();
+            let p = &sim.particles;
+            let num: f64 = (0..p.len()).map(|i| (p.v[i][0] - exact(p.x[i][1])).powi(2)).sum();
+            let den: f64 = (0..p.len()).map(|i| exact(p.x[i][1]).powi(2)).sum();
+            (num / den).sqrt()
+        })
+        .collect()
+}
+
+#[test]
+fn steady_flow_down_an_incline_converges_to_the_bagnold_profile_of_mu_i_with_the_step() {
+    // Released from rest, the layer relaxes to steady flow with a time constant of about
+    // 4H²/(π² ν) ≈ 0.8 s (ν = p μ'(I) d/√(p/ρ_s)/ρ at mid-depth): by t = 5 s the transient is
+    // below 1e-2 % and t = 5 → 6 s must not change the error by more than 0.2 points.
+    //
+    // What remains is the step's error. The return takes the whole step's shear γ̇Δt as an
+    // elastic trial, whose principal axes are turned by about γ̇Δt/4 from those of steady
+    // shear: the returned stress carries a normal-stress difference of order γ̇Δt σ_xy, so the
+    // mean pressure under a given σ_yy falls and τ/p rises — and the profile is very sensitive to
+    // τ/p (I − I_θ ∝ (τ/p − tan θ)/(tan θ − μ_s), tan θ − μ_s = 0.063). The error is first order
+    // in Δt (measured 9.9, 4.6, 2.4 % at Δt = 2.5, 1.25, 0.625 ms, where γ̇Δt at the base is
+    // 0.06, 0.03, 0.016), far above the mesh's (0.2 %: halving the cells moves it by that):
+    // the test asserts the order (0.8 to 1.5 between successive halvings) and 3 % at the finest.
+    // (6.25e-4 s is the case's own step.)
+    let errors: Vec<f64> = ["2.5e-3", "1.25e-3", "6.25e-4"]
+        .iter()
+        .map(|dt| {
+            let e = profile_errors(&[format!("solver.dt={dt}")], &[5.0, 6.0]);
+            assert!((e[1] - e[0]).abs() < 2e-3, "Δt {dt}: not steady, {e:?}");
+            e[1]
+        })
+        .collect();
+    for w in errors.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((0.8..1.5).contains(&order), "order {order} from {errors:?}");
+    }
+    assert!(errors[2] < 0.03, "{errors:?}");
+}
+
+#[test]
+fn adaptive_steps_that_limit_the_plastic_increment_converge_to_the_profile() {
+    // `solver.adaptive.plastic_increment` bounds √2 Δγ, the step's plastic shear of the point
+    // that flows fastest (at the base), which is what the step's error is first order in (see
+    // above): halving it must halve the error (order 0.8 to 1.5), and 0.01 — below the
+    // 0.016 of the fixed step's 2.4 % — must land within 2 % (measured 2.6 and 1.45 %; without
+    // the limit the error and travel controls allow 9 %).
+    let errors: Vec<f64> = ["0.02", "0.01"]
+        .iter()
+        .map(|p| {
+            let set = ["solver.dt=\"auto\"".to_string(), format!("solver.adaptive.plastic_increment={p}")];
+            profile_errors(&set, &[6.0])[0]
+        })
+        .collect();
+    let order = (errors[0] / errors[1]).log2();
+    assert!((0.8..1.5).contains(&order), "order {order} from {errors:?}");
+    assert!(errors[1] < 0.02, "{errors:?}");
+}
