@@ -84,3 +84,62 @@ fn adaptive_steps_that_limit_the_plastic_increment_converge_to_the_profile() {
     assert!((0.8..1.5).contains(&order), "order {order} from {errors:?}");
     assert!(errors[1] < 0.02, "{errors:?}");
 }
+
+/// The 3D version of the case: the depth along z, periodic in x and y, hexahedra.
+fn three_d(text: &str) -> String {
+    [
+        ("min = [0.0, 0.0]", "min = [0.0, 0.0, 0.0]"),
+        ("max = [0.004, 0.03]", "max = [0.004, 0.004, 0.03]"),
+        ("max = [0.004, 0.02]", "max = [0.004, 0.004, 0.02]"),
+        ("periodic = [\"x\"]", "periodic = [\"x\", \"y\"]"),
+        ("gravity = [3.9901, -8.9619]", "gravity = [3.9901, 0.0, -8.9619]"),
+        ("points_per_cell = 4", "points_per_cell = 8"),
+        ("element = \"quad\"", "element = \"hexahedron\""),
+    ]
+    .iter()
+    .fold(text.to_string(), |t, (a, b)| {
+        assert!(t.contains(a), "{a}");
+        t.replace(a, b)
+    })
+}
+
+/// Mean velocity along the slope of each level of points (by height above the base), at `t`.
+fn levels<const D: usize>(text: &str, t: f64) -> Vec<(f64, f64)> {
+    let case = talus::case::Case::from_str(text, Path::new("inclined_flow.toml"), &[]).unwrap();
+    let b = talus::case::build::<D>(&case).unwrap();
+    let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
+    sim.advance_to(t, &mut ()).unwrap();
+    let p = &sim.particles;
+    let mut rows: Vec<(f64, f64, usize)> = Vec::new();
+    for i in 0..p.len() {
+        let (y, v) = (p.x[i][D - 1], p.v[i][0]);
+        match rows.iter_mut().find(|r| (r.0 - y).abs() < 1e-4) {
+            Some(r) => {
+                r.1 += v;
+                r.2 += 1;
+            }
+            None => rows.push((y, v, 1)),
+        }
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows.iter().map(|r| (r.0, r.1 / r.2 as f64)).collect()
+}
+
+#[test]
+fn the_3d_layer_flows_as_the_plane_strain_one() {
+    // Periodic in x and y, the hexahedral layer's motion is the same one-dimensional problem as
+    // the quadrilateral one in plane strain (ε_yy = 0 by periodicity as ε_zz = 0 by plane
+    // strain): the same μ(I) law, in its 3D directions, must give the same velocities, level by
+    // level, up to Newton's tolerance (rel_tol 1e-6 of the residual; measured 7.6e-9 of the
+    // surface velocity) — after 1 s of the transient, when the flow still accelerates and every
+    // term of the step matters.
+    let text = std::fs::read_to_string("cases/inclined_flow.toml").unwrap();
+    let (a, b) = (levels::<2>(&text, 1.0), levels::<3>(&three_d(&text), 1.0));
+    assert_eq!(a.len(), 20);
+    assert_eq!(a.len(), b.len());
+    let top = a.last().unwrap().1;
+    assert!(top > 0.1, "{a:?}");
+    for (p, q) in a.iter().zip(&b) {
+        assert!((p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-6 * top, "2D {p:?} 3D {q:?}");
+    }
+}
