@@ -53,9 +53,9 @@
 
 use super::drucker_prager::return_mapping::{elastic_state, radial_return_derivative};
 use super::neo_hookean::{ElasticTrial, ElasticTrialDerivative};
-use super::transmitted::transmitted_pressure;
+use super::transmitted::{tangent, transmitted_pressure};
 use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, ddot, eye, norm, volumetric_split};
+use crate::math::tensor::{Mat3, ddot, eye, norm, volumetric_split};
 
 const SQRT2: f64 = std::f64::consts::SQRT_2;
 const SQRT2_3: f64 = 0.816_496_580_927_726;
@@ -205,26 +205,7 @@ impl ConstitutiveLaw for MuI {
         let transmitted = pressure.map(|p| self.transmitted(be_trial, p));
         let st = self.flow(be_trial, transmitted.map(|t| t.0), dt);
         let r = self.response(&st, transmitted.map(|t| t.0));
-        let (dpt_dtheta, dpt_dp) = transmitted.map(|t| (t.1, t.2)).unwrap_or((0.0, 0.0));
-        let mut dtau = Tangent::zeros();
-        let mut dpi_law = ScalarTangent::zeros();
-        for k in 0..D {
-            for l in 0..D {
-                let d = self.elastic.trial_derivative_basis(&st.trial, k, l);
-                let dpt = dpt_dtheta * d.dtheta;
-                let (ds, dpi) = self.linearise(&st, &d, dpt);
-                dtau.d[k][l] = if st.mixed { ds + eye() * dpt } else { ds + eye() * dpi };
-                dpi_law.d[k][l] = dpi;
-            }
-        }
-        let (dtau_dp, dpi_law_dp) = if st.mixed {
-            let none = ElasticTrialDerivative { dtheta: 0.0, ds: Mat3::zeros(), dmu_bar: 0.0 };
-            let (ds, dpi) = self.linearise(&st, &none, dpt_dp);
-            (ds + eye() * dpt_dp, dpi)
-        } else {
-            (Mat3::zeros(), 0.0)
-        };
-        (r, PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp })
+        (r, tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| self.linearise(&st, d, dpt)))
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {

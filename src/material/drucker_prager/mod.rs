@@ -25,9 +25,8 @@ pub use return_mapping::{Branch, Cone, ReturnState};
 pub use yield_criterion::{DruckerPragerYield, cone_coefficient};
 
 use super::{ConstitutiveLaw, History, NeoHookean, PointTangent, Regime, Response};
-use crate::material::neo_hookean::ElasticTrialDerivative;
-use crate::material::transmitted::transmitted_pressure;
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, eye};
+use crate::material::transmitted::{tangent, transmitted_pressure};
+use crate::math::tensor::{Mat3, dev, eye};
 
 /// Drucker-Prager elastoplastic law.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,29 +101,10 @@ impl ConstitutiveLaw for DruckerPrager {
         let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));
         let st = cone.return_map(be_trial, history.eps_p, transmitted.map(|t| t.0));
         let mut r = self.response(&st);
-        let (dpt_dtheta, dpt_dp) = transmitted.map(|t| (t.1, t.2)).unwrap_or((0.0, 0.0));
-        let mut dtau = Tangent::zeros();
-        let mut dpi_law = ScalarTangent::zeros();
-        for k in 0..D {
-            for l in 0..D {
-                let d = self.elastic.trial_derivative_basis(&st.trial, k, l);
-                // Mixed: the transmitted pressure moves with the point's own volume (θ).
-                let dpt = dpt_dtheta * d.dtheta;
-                let (ds, dpi) = cone.linearise(&st, &d, dpt);
-                dtau.d[k][l] = if st.mixed { ds + eye() * dpt } else { ds + eye() * dpi };
-                dpi_law.d[k][l] = dpi;
-            }
+        if let Some((pt, _, _)) = transmitted {
+            r.tau += eye() * pt;
         }
-        let (dtau_dp, dpi_law_dp) = match transmitted {
-            Some((pt, _, _)) => {
-                r.tau += eye() * pt;
-                let none = ElasticTrialDerivative { dtheta: 0.0, ds: Mat3::zeros(), dmu_bar: 0.0 };
-                let (ds, dpi) = cone.linearise(&st, &none, dpt_dp);
-                (ds + eye() * dpt_dp, dpi)
-            }
-            None => (Mat3::zeros(), 0.0),
-        };
-        (r, PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp })
+        (r, tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| cone.linearise(&st, d, dpt)))
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
