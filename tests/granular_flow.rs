@@ -37,7 +37,7 @@ fn profile_errors(overrides: &[String], times: &[f64]) -> Vec<f64> {
 }
 
 #[test]
-fn steady_flow_down_an_incline_converges_to_the_bagnold_profile_of_mu_i_with_the_step() {
+fn steady_flow_down_an_incline_converges_to_the_bagnold_profile_of_mu_i_with_the_step_in_both_formulations() {
     // Released from rest, the layer relaxes to steady flow with a time constant of about
     // 4H²/(π² ν) ≈ 0.8 s (ν = p μ'(I) d/√(p/ρ_s)/ρ at mid-depth): by t = 5 s the transient is
     // below 1e-2 % and t = 5 → 6 s must not change the error by more than 0.2 points.
@@ -64,6 +64,13 @@ fn steady_flow_down_an_incline_converges_to_the_bagnold_profile_of_mu_i_with_the
         assert!((0.8..1.5).contains(&order), "order {order} from {errors:?}");
     }
     assert!(errors[2] < 0.03, "{errors:?}");
+
+    // The mixed formulation shares the step's error; what differs is the element's, of the
+    // order of the mesh error (0.2 %): at Δt = 1.25 ms within half a point of the irreducible
+    // run (measured 4.58 against 4.62 %; before the volume commit of `mu_i`, 66 %).
+    let e = profile_errors(&["solver.dt=1.25e-3".to_string(), "solver.formulation=\"mixed\"".to_string()], &[5.0, 6.0]);
+    assert!((e[1] - e[0]).abs() < 2e-3, "mixed: not steady, {e:?}");
+    assert!((e[1] - errors[1]).abs() < 5e-3, "mixed {e:?} against irreducible {errors:?}");
 }
 
 #[test]

@@ -41,6 +41,18 @@
 //! carries no stress (the tension cut-off of the cohesionless cone, with the opening remembered:
 //! the separated state of Dunatunga & Kamrin 2015, at the pressure threshold zero).
 //!
+//! **The volume committed.** Where the point carries a compressive mean stress π < 0 (the law's
+//! K θ_tr, or in the mixed formulation the transmitted pressure π_t of
+//! [`crate::material::transmitted`]), its elastic volume is committed as ln Jᵉ = π/K; elsewhere
+//! the trial's θ_tr, the opening, is remembered. In the irreducible formulation the two are the
+//! same (π = K θ_tr). In the mixed one the volume is the pressure field's, as the two-field form
+//! reads it, and not the point's own det F: equal-order u-p leaves alternating dilatations of
+//! neighbouring elements out of the continuity residual, and with the opening remembered such a
+//! spurious opening inside compressed material relieved the point of its pressure — the points
+//! went stress free inside a flowing layer, which sped up (66 % off the steady profile after 6 s,
+//! `tests/granular_flow.rs`; 4.6 %, as the irreducible run, with this commit). A truly dilute
+//! point (K θ_tr above the compression around it) transmits no pressure and keeps its opening.
+//!
 //! **Linearisation.** Differentiating g(Δγ) = 0 (I depends on Δγ and on p through a):
 //!
 //! ```text
@@ -210,12 +222,16 @@ impl ConstitutiveLaw for MuI {
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
         let eps_p = history.eps_p + SQRT2_3 * r.dgamma;
+        let theta_tr = volumetric_split(be_trial).0;
+        let pi = r.tau.trace() / 3.0;
+        // Under compression the volume is the one the carried mean stress says (see the module
+        // notes); otherwise the opening is remembered (plastically incompressible: θ_tr).
+        let theta = if pi < 0.0 { pi / self.elastic.bulk } else { theta_tr };
         if r.regime == Regime::Elastic {
-            return History { be: *be_trial, eps_p };
+            return History { be: *be_trial * (2.0 / 3.0 * (theta - theta_tr)).exp(), eps_p };
         }
-        // Plastically incompressible, the opening remembered: ln Jᵉ = θ_tr.
         let s = crate::math::tensor::dev(&r.tau);
-        History { be: elastic_state(&self.elastic, &s, volumetric_split(be_trial).0), eps_p }
+        History { be: elastic_state(&self.elastic, &s, theta), eps_p }
     }
     fn bulk_modulus(&self) -> f64 {
         self.elastic.bulk
@@ -299,6 +315,32 @@ mod tests {
         let ha = law.commit(&be, &History::virgin(), &a);
         let hb = dp.commit(&be, &History::virgin(), &b);
         assert!((ha.be - hb.be).norm() < 1e-9);
+    }
+
+    #[test]
+    fn under_compression_the_committed_volume_is_the_carried_pressure_s() {
+        let law = beads();
+        let k = law.elastic.bulk;
+        // Mixed: a point whose own volume opened by 2e-4 inside material at π_h = −400 Pa
+        // transmits π_t = π_h + K θ_tr < 0 and is committed at ln Jᵉ = π_t/K: the spurious
+        // opening is gone.
+        let be = sheared(0.05, 2e-4);
+        let r = law.update(&be, &History::virgin(), Some(-400.0), 1e-3);
+        let pt = -400.0 + k * 2e-4;
+        assert!((r.tau.trace() / 3.0 - pt).abs() < 1e-9 * k, "{}", r.tau.trace() / 3.0);
+        let h = law.commit(&be, &History::virgin(), &r);
+        assert!((volumetric_split(&h.be).0 - pt / k).abs() < 1e-12, "{}", volumetric_split(&h.be).0);
+        // A dilute point (opened by 5 %, K θ_tr ≫ 400 Pa) carries nothing and keeps its opening.
+        let be = sheared(0.05, 0.05);
+        let r = law.update(&be, &History::virgin(), Some(-400.0), 1e-3);
+        assert!(r.tau.norm() < 1e-9 * k);
+        let h = law.commit(&be, &History::virgin(), &r);
+        assert!((volumetric_split(&h.be).0 - 0.05).abs() < 1e-12);
+        // Irreducible: the committed volume is the trial's (π = K θ_tr), to round-off.
+        let be = sheared(0.05, -2e-3);
+        let r = law.update(&be, &History::virgin(), None, 1e-3);
+        let h = law.commit(&be, &History::virgin(), &r);
+        assert!((volumetric_split(&h.be).0 + 2e-3).abs() < 1e-15, "{}", volumetric_split(&h.be).0);
     }
 
     #[test]
