@@ -12,6 +12,7 @@
 //! timed steps (the first step, which also builds the pattern and the symbolic factorisation, is
 //! reported separately).
 
+use crate::grid::element::quadrature::Placement;
 use crate::grid::{Diagonal, ElementKind, StructuredGrid};
 use crate::linalg::LinearSolverKind;
 use crate::material::{DruckerPrager, Law, Material, MohrCoulomb, NeoHookean};
@@ -113,7 +114,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
     let mut model = Model::new(mesh, vec![material], gravity);
     model.constrain("bottom", SideCondition::Fixed).unwrap();
     let mut p = Particles::default();
-    let seeds = seed_points(&BodyShape::Box { min: [0.0; D], max: [1.0; D] }, h, ppc, kind, Diagonal::Right).unwrap();
+    let seeds = seed_points(&BodyShape::Box { min: [0.0; D], max: [1.0; D] }, h, ppc, kind, Diagonal::Right, Placement::Gauss).unwrap();
     p.add_body(&seeds, model.materials[0].density, [0.0; D], 0, 0);
     let mut st = Stepper::new(StepSettings { scheme: TimeScheme::Newmark, linear_solver: solver, ..Default::default() });
     let failed = |e| anyhow::anyhow!("benchmark {n}^{D} {law}, dt = {dt:e} s: {e}");

@@ -279,3 +279,41 @@ fn mu_i_parameters_name_key_and_value() {
         }
     }
 }
+
+#[test]
+fn gimp_basis_errors_name_key_and_value() {
+    let bad = |sets: &[&str]| -> String {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        // An unknown basis stops at reading, the others at building.
+        match Case::load(Path::new("cases/column_collapse_quick.toml"), &sets) {
+            Err(e) => e.to_string(),
+            Ok(case) => match build::<2>(&case) {
+                Ok(_) => panic!("accepted {sets:?}"),
+                Err(e) => e.to_string(),
+            },
+        }
+    };
+    for (sets, parts) in [
+        // The quick column's grid is triangles.
+        (&["grid.basis=gimp"][..], &["grid.basis", "Gimp", "square or cube cells", "triangles"][..]),
+        (
+            &["grid.basis=cpgimp", "grid.element=quad", "bodies.0.points_per_cell=4", "solver.ppp=element"][..],
+            &["solver.ppp", "Element", "points"][..],
+        ),
+        (&["grid.basis=bspline"][..], &["grid.basis", "bspline"][..]),
+    ] {
+        let e = bad(sets);
+        assert!(e.contains("column_collapse_quick.toml"), "{e}");
+        for p in parts {
+            assert!(e.contains(p), "{sets:?}: '{p}' not in: {e}");
+        }
+    }
+    // A quad grid takes either GIMP, its boxes seeded at sub-cell centres (4 per cell: the
+    // points sit a quarter cell from the column's base, not at the Gauss points).
+    for basis in ["gimp", "cpgimp"] {
+        let sets = [format!("grid.basis={basis}"), "grid.element=quad".into(), "bodies.0.points_per_cell=4".into()];
+        let built = build::<2>(&Case::load(Path::new("cases/column_collapse_quick.toml"), &sets).unwrap()).unwrap();
+        let lowest = built.particles.x.iter().map(|x| x[1]).fold(f64::INFINITY, f64::min);
+        assert!((lowest - 0.0025).abs() < 1e-12, "{basis}: {lowest}");
+    }
+}

@@ -7,7 +7,7 @@
 
 mod common;
 use common::*;
-use talus::grid::{Diagonal, ElementKind};
+use talus::grid::{Diagonal, Domain, ElementKind};
 use talus::material::{ConstitutiveLaw, Law};
 use talus::model::{Model, SideCondition};
 use talus::particles::Particles;
@@ -55,10 +55,26 @@ fn exact_u(k: f64, g: f64, y: f64) -> f64 {
 
 /// Settle the column; returns the relative error of the top points' displacement.
 fn settle<const D: usize>(n: usize, kind: ElementKind, ppc: usize, scheme: TimeScheme, steps: usize, dt: f64) -> (f64, f64) {
+    settle_with::<D>(n, kind, None, ppc, scheme, steps, dt)
+}
+
+/// [`settle`] with the GIMP basis when `gimp` names a domain rule.
+fn settle_with<const D: usize>(
+    n: usize,
+    kind: ElementKind,
+    gimp: Option<Domain>,
+    ppc: usize,
+    scheme: TimeScheme,
+    steps: usize,
+    dt: f64,
+) -> (f64, f64) {
     let h = H0 / n as f64;
     let up = D - 1;
     let top: [f64; D] = std::array::from_fn(|k| if k == up { 1.25 * H0 } else { W });
-    let mesh = grid([0.0; D], top, h, kind, Diagonal::Right);
+    let mut mesh = grid([0.0; D], top, h, kind, Diagonal::Right);
+    if let Some(domain) = gimp {
+        mesh.use_gimp(domain).unwrap();
+    }
     // E = 150 kPa, ν = 0.3: about 10% compression at the base (large strain).
     let mat = neo_hookean(RHO, 150e3, 0.3);
     let (k, g) = match &mat.law {
@@ -78,6 +94,13 @@ fn settle<const D: usize>(n: usize, kind: ElementKind, ppc: usize, scheme: TimeS
         stepper.step(&model, &mut p, k as f64 * dt, dt).expect("step");
     }
     let ytop = x0.iter().map(|x| x[up]).fold(0.0, f64::max);
+    if std::env::var("PROBE").is_ok() {
+        for (i, x) in x0.iter().enumerate() {
+            if x[0] < h * 0.3 {
+                eprintln!("Y {:.4} u {:.5e} exact {:.5e} ux {:.2e}", x[up], p.u[i][up], exact_u(k, g, x[up]), p.u[i][0]);
+            }
+        }
+    }
     let u_exact_top = exact_u(k, g, ytop);
     let mut err_top: f64 = 0.0;
     let mut err_max: f64 = 0.0;
@@ -129,11 +152,49 @@ fn remapping_after_motion_keeps_the_known_mpm_quadrature_error() {
     // boundary change the particle quadrature, a known O(1) error of linear-basis MPM (Steffen,
     // Kirby & Berzins, IJNME 76 (2008) 922). The settled displacement then deviates by 1-2.5%
     // for 8-64 cells over the height (measured), without converging. This guards that bound;
-    // GIMP/CPDI-type shape functions would be needed to remove it.
+    // the GIMP basis removes it (next test).
     for n in [8, 32] {
         let (top, _) = settle::<2>(n, ElementKind::Quad4, 4, TimeScheme::QuasiStatic, 5, 1.0);
         let (ttop, _) = settle::<2>(n, ElementKind::Tri3, 6, TimeScheme::QuasiStatic, 5, 1.0);
         eprintln!("n = {n}: after 5 steps top error Q4 {top:.3e}, T3 {ttop:.3e}");
         assert!(top < 0.03 && ttop < 0.03, "{top} {ttop}");
+    }
+}
+
+#[test]
+fn remapping_with_the_gimp_basis_converges_with_refinement() {
+    // The same five re-mapped static steps with the GIMP basis: a point's weights and gradients
+    // are C¹ in its position, so crossing a cell face no longer changes the quadrature and the
+    // settled column converges under refinement. Measured (top error after 5 steps; the 6th to
+    // 10th change nothing): uGIMP 2.9e-3, 2.6e-3, 1.1e-3, 7.2e-4, 3.6e-4 at 8…128 cells (first
+    // order: the undeformed domains of the compressed base overlap by up to 10%); cpGIMP 1.4e-3,
+    // 3.5e-4, 7.7e-5, 7.5e-5, 6.1e-6 (order 2 but for a plateau at 64). The linear basis stays
+    // at 1.4-2.4% (above). Asserted: every error below the linear basis' floor of 1% by 3×, the
+    // errors fall from 8 to 32 cells, and by at least first order overall (4× for cpGIMP's
+    // second order less its plateau).
+    for (domain, overall) in [(Domain::Undeformed, 2.0), (Domain::Deforming, 4.0)] {
+        let errors: Vec<f64> = [8, 16, 32]
+            .iter()
+            .map(|&n| settle_with::<2>(n, ElementKind::Quad4, Some(domain), 4, TimeScheme::QuasiStatic, 5, 1.0).0)
+            .collect();
+        eprintln!("{domain:?}: top errors after 5 steps {errors:?}");
+        assert!(errors.iter().all(|&e| e < 0.01 / 3.0), "{domain:?}: {errors:?}");
+        assert!(errors.windows(2).all(|w| w[1] < w[0]), "{domain:?}: {errors:?}");
+        assert!(errors[0] / errors[2] > overall, "{domain:?}: {errors:?}");
+    }
+}
+
+#[test]
+fn gimp_static_settlement_is_second_order_in_2d_and_3d() {
+    // One static step from the seeded state: the points' domains tile the column, and the
+    // GIMP solution converges at the linear basis' rate (measured Q4-GIMP 2.85e-3, 7.15e-4,
+    // 1.79e-4: order 2.0).
+    for (dim, errors) in [
+        (2, [8, 16].map(|n| settle_with::<2>(n, ElementKind::Quad4, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 1, 1.0).0)),
+        (3, [8, 16].map(|n| settle_with::<3>(n, ElementKind::Hex8, Some(Domain::Deforming), 8, TimeScheme::QuasiStatic, 1, 1.0).0)),
+    ] {
+        let order = (errors[0] / errors[1]).log2();
+        eprintln!("{dim}D GIMP one step: {errors:?}, order {order:.2}");
+        assert!(order > 1.7 && errors[1] < 0.01, "{dim}D: {errors:?}");
     }
 }

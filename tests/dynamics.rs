@@ -5,7 +5,8 @@
 
 mod common;
 use common::*;
-use talus::grid::{Diagonal, ElementKind};
+use talus::grid::element::quadrature::Placement;
+use talus::grid::{Diagonal, Domain, ElementKind};
 use talus::model::{Model, SideCondition};
 use talus::particles::generate::{BodyShape, seed_points};
 use talus::particles::{Affine, Particles};
@@ -183,11 +184,22 @@ fn energy_loss_of_the_mapping_is_second_order_in_the_cell_size() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
+    // The seed's triangles, and quads with the GIMP basis (9-node supports).
+    for gimp in [None, Some(Domain::Deforming)] {
+        same_with_any_thread_count(gimp);
+    }
+}
+
+fn same_with_any_thread_count(gimp: Option<Domain>) {
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let h = 0.02;
-            let mesh = grid([-0.2, 0.0], [0.2, 0.2], h, ElementKind::Tri3, Diagonal::Right);
+            let kind = if gimp.is_some() { ElementKind::Quad4 } else { ElementKind::Tri3 };
+            let mut mesh = grid([-0.2, 0.0], [0.2, 0.2], h, kind, Diagonal::Right);
+            if let Some(domain) = gimp {
+                mesh.use_gimp(domain).unwrap();
+            }
             let sand = talus::material::Material {
                 name: "sand".into(),
                 density: 2200.0,
@@ -196,7 +208,7 @@ fn results_do_not_depend_on_the_thread_count() {
             let mut model = Model::new(mesh, vec![sand], [0.0, -9.81]);
             constrain(&mut model, &[("bottom", SideCondition::Fixed)]);
             let mut p = Particles::default();
-            fill_rectangle(&model, &mut p, [-0.05, 0.0], [0.05, 0.15], h, 6, [0.0, 0.0]);
+            fill_rectangle(&model, &mut p, [-0.05, 0.0], [0.05, 0.15], h, if gimp.is_some() { 4 } else { 6 }, [0.0, 0.0]);
             let mut st = Stepper::new(StepSettings { formulation: Formulation::Mixed, scheme: TimeScheme::Newmark, ..Default::default() });
             for _ in 0..20 {
                 st.step(&model, &mut p, 0.0, 2e-3).unwrap();
@@ -207,8 +219,8 @@ fn results_do_not_depend_on_the_thread_count() {
     let (x1, s1) = run(1);
     let (x2, s2) = run(2);
     let (x3, s3) = run(3);
-    assert!(x1 == x2 && x1 == x3, "positions differ with the thread count");
-    assert!(s1 == s2 && s1 == s3, "stresses differ with the thread count");
+    assert!(x1 == x2 && x1 == x3, "{gimp:?}: positions differ with the thread count");
+    assert!(s1 == s2 && s1 == s3, "{gimp:?}: stresses differ with the thread count");
 }
 
 /// A stiff square (2D) or square prism (3D, in plane strain between slip planes) spinning about the z axis through its centre, no gravity, for a quarter turn:
@@ -292,8 +304,24 @@ fn rigid_rotation_in_3d() {
 /// the angular momentum about z (the points' own plus, under the affine transfer, their affine
 /// fields') and of the kinetic energy of the points' velocities.
 fn spin_disc<const D: usize>(kind: ElementKind, formulation: Formulation, transfer: Transfer, pic: f64, steps: usize) -> (f64, f64) {
+    spin_disc_on::<D>(kind, None, formulation, transfer, pic, steps)
+}
+
+/// [`spin_disc`] with the GIMP basis when `gimp` names a domain rule (points at sub-cell
+/// centres).
+fn spin_disc_on<const D: usize>(
+    kind: ElementKind,
+    gimp: Option<Domain>,
+    formulation: Formulation,
+    transfer: Transfer,
+    pic: f64,
+    steps: usize,
+) -> (f64, f64) {
     let h = 0.05;
-    let mesh = grid([0.0; D], std::array::from_fn(|k| [0.6, 0.6, 0.1][k]), h, kind, Diagonal::Alternate);
+    let mut mesh = grid([0.0; D], std::array::from_fn(|k| [0.6, 0.6, 0.1][k]), h, kind, Diagonal::Alternate);
+    if let Some(domain) = gimp {
+        mesh.use_gimp(domain).unwrap();
+    }
     let mut model = Model::new(mesh, vec![neo_hookean(1000.0, 1e7, 0.3)], [0.0; D]);
     if D == 3 {
         constrain(&mut model, &[("bottom", SideCondition::Slip), ("top", SideCondition::Slip)]);
@@ -301,11 +329,18 @@ fn spin_disc<const D: usize>(kind: ElementKind, formulation: Formulation, transf
     let (c, r, omega): ([f64; D], f64, f64) = (std::array::from_fn(|k| [0.31, 0.29, 0.05][k]), 0.15, 2.0);
     let (lo, hi) =
         (std::array::from_fn(|k| if k < 2 { c[k] - r } else { 0.0 }), std::array::from_fn(|k| if k < 2 { c[k] + r } else { 0.1 }));
-    let seeds = seed_points(&BodyShape::Box { min: lo, max: hi }, h / 2.0, ppc(kind), kind, Diagonal::Alternate)
-        .unwrap()
-        .into_iter()
-        .filter(|s| (s.x[0] - c[0]).hypot(s.x[1] - c[1]) < r)
-        .collect::<Vec<_>>();
+    let seeds = seed_points(
+        &BodyShape::Box { min: lo, max: hi },
+        h / 2.0,
+        ppc(kind),
+        kind,
+        Diagonal::Alternate,
+        if gimp.is_some() { Placement::Uniform } else { Placement::Gauss },
+    )
+    .unwrap()
+    .into_iter()
+    .filter(|s| (s.x[0] - c[0]).hypot(s.x[1] - c[1]) < r)
+    .collect::<Vec<_>>();
     let mut p = Particles::default();
     p.add_body(&seeds, 1000.0, [0.0; D], 0, 0);
     let w2 = omega * omega;
@@ -372,6 +407,24 @@ fn a_spinning_disc_keeps_its_angular_momentum_under_the_affine_transfer() {
         // (bound: half the measured loss), PIC nearly all of it.
         assert!(flip < -0.03, "FLIP {kind:?}: ΔL/L {flip}");
         assert!(pic < -0.9, "PIC {kind:?}: ΔL/L {pic}");
+    }
+}
+
+#[test]
+fn a_spinning_disc_on_gimp_keeps_its_angular_momentum_under_the_affine_transfer() {
+    // The same revolution on the GIMP basis (uGIMP and cpGIMP, points at sub-cell centres):
+    // APIC keeps L to the 2D test's bound (measured 6e-8 to 2e-7); FLIP loses as on the linear
+    // basis (measured 7.0%, against 6.7% on Q4): its loss is the projection's at the disc's
+    // partly filled rim, which a smoother basis does not remove. Bound: half the loss.
+    for gimp in [Domain::Undeformed, Domain::Deforming] {
+        for formulation in [Formulation::Irreducible, Formulation::Mixed] {
+            let (dl, dk) = spin_disc_on::<2>(ElementKind::Quad4, Some(gimp), formulation, Transfer::Apic, 0.0, 160);
+            eprintln!("disc {gimp:?} {formulation:?}: APIC ΔL/L {dl:+.3e} ΔK/K {dk:+.3e}");
+            assert!(dl.abs() < 1e-5 && dk.abs() < 1e-4, "APIC {gimp:?} {formulation:?}: ΔL/L {dl}, ΔK/K {dk}");
+        }
+        let (flip, _) = spin_disc_on::<2>(ElementKind::Quad4, Some(gimp), Formulation::Irreducible, Transfer::Flip, 0.0, 160);
+        eprintln!("disc {gimp:?}: FLIP ΔL/L {flip:+.3e}");
+        assert!(flip < -0.03, "FLIP {gimp:?}: ΔL/L {flip}");
     }
 }
 

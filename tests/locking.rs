@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use talus::grid::ReferenceElement;
 use talus::grid::element::{Cube, ElementKind, quadrature};
-use talus::grid::{Diagonal, Mesh, Side};
+use talus::grid::{Diagonal, Domain, Mesh, Side};
 use talus::linalg::LinearSolverKind;
 use talus::material::{Law, Material, NeoHookean};
 use talus::model::{Model, SideCondition};
@@ -49,9 +49,24 @@ const W: f64 = 0.5;
 /// (relative error of the top displacement, relative L2 and max errors of the point pressures
 /// in the upper half y ≥ H/2).
 fn free_column(n: usize, kind: ElementKind, nu: f64, formulation: Formulation, stabilization: f64) -> (f64, f64, f64) {
+    free_column_on(n, kind, None, nu, formulation, stabilization)
+}
+
+/// [`free_column`] with the GIMP basis when `gimp` names a domain rule.
+fn free_column_on(
+    n: usize,
+    kind: ElementKind,
+    gimp: Option<Domain>,
+    nu: f64,
+    formulation: Formulation,
+    stabilization: f64,
+) -> (f64, f64, f64) {
     let (rho, g, e) = (1000.0, 9.81, 1e8); // ρ g H / E ≈ 1e-4: small strain
     let h = H / n as f64;
-    let mesh = grid([0.0, 0.0], [1.5 * W, 1.25 * H], h, kind, Diagonal::Right);
+    let mut mesh = grid([0.0, 0.0], [1.5 * W, 1.25 * H], h, kind, Diagonal::Right);
+    if let Some(domain) = gimp {
+        mesh.use_gimp(domain).unwrap();
+    }
     let (k, gm) = from_young(e, nu);
     let mut model = Model::new(mesh, vec![solid(rho, k, gm)], [0.0, -g]);
     constrain(&mut model, &[("left", SideCondition::Slip), ("bottom", SideCondition::Slip)]);
@@ -105,6 +120,27 @@ fn nearly_incompressible_free_column_locks_irreducible_elements_but_not_mixed() 
     // Mixed T3 converges under refinement; the locked pressure does not (it grows).
     assert!(mixed_u.windows(2).all(|w| w[1] < w[0]), "{mixed_u:?}");
     assert!(irr_p.windows(2).all(|w| w[1] > w[0]), "{irr_p:?}");
+}
+
+#[test]
+fn nearly_incompressible_free_column_on_gimp_mixed_is_locking_free() {
+    // The same column on quads with the GIMP basis (9-node supports, PPP at the points): the
+    // mixed formulation stays locking-free — top displacement within 2%, pressures within 3%
+    // above the base zone, as on the linear elements — and converges; the irreducible GIMP
+    // pressure is off by more than the pressure itself, as on Q4.
+    let nu = 0.4999;
+    let mut errors = Vec::new();
+    for n in [8, 16] {
+        let (mix, mix_pe, _) = free_column_on(n, ElementKind::Quad4, Some(Domain::Deforming), nu, Formulation::Mixed, 1.0);
+        let (irr, irr_pe, _) = free_column_on(n, ElementKind::Quad4, Some(Domain::Deforming), nu, Formulation::Irreducible, 1.0);
+        eprintln!(
+            "GIMP n = {n:2}: top displacement error mixed {mix:+.2e}, irreducible {irr:+.2e}; pressure L2 error mixed {mix_pe:.2e}, irreducible {irr_pe:.2e}"
+        );
+        assert!(mix.abs() < 0.02 && mix_pe < 0.03, "{mix} {mix_pe}");
+        assert!(irr_pe > 0.5, "{irr_pe}");
+        errors.push(mix_pe);
+    }
+    assert!(errors[1] < errors[0], "{errors:?}");
 }
 
 #[test]

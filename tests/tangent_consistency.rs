@@ -58,7 +58,7 @@ fn tangent_error<const D: usize>(kind: ElementKind, material: Material, mixed: b
     let (model, p) = setup::<D>(kind, material);
     let mesh = &model.mesh;
     let mut loc = Located::default();
-    locate(mesh, &p.x, &mut loc).unwrap();
+    locate(mesh, &p, &mut loc).unwrap();
     let mut nodal = NodalFields::default();
     let mut constraints = talus::model::Constraints::default();
     model.constraints_at(0.0, &mut constraints);

@@ -4,8 +4,8 @@
 
 use super::schema::*;
 use super::{Case, CaseError, footprint};
-use crate::grid::element::quadrature::{HEX_COUNTS, TRIANGLE_COUNTS};
-use crate::grid::{ElementKind, Family, StructuredGrid};
+use crate::grid::element::quadrature::{HEX_COUNTS, Placement, TRIANGLE_COUNTS};
+use crate::grid::{Domain, ElementKind, Family, StructuredGrid};
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, MohrCoulomb, MuI, NeoHookean};
 use crate::math::dim::{AXES, side_names};
@@ -15,7 +15,7 @@ use crate::output::vtu::{ParticleField, SnapshotFormat};
 use crate::particles::generate::{BodyShape, Seed, seed_points};
 use crate::particles::{InitialVelocity, Particles};
 use crate::simulation::StepControl;
-use crate::step::{StepSettings, TimeScheme, Transfer};
+use crate::step::{PppIntegration, StepSettings, TimeScheme, Transfer};
 
 /// Time control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -280,6 +280,21 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         mesh.make_periodic(k).map_err(|m| c.err(&key, axis, m))?;
         periodic[k] = true;
     }
+    let domain = match g.basis {
+        BasisName::Linear => None,
+        BasisName::Gimp => Some(Domain::Undeformed),
+        BasisName::Cpgimp => Some(Domain::Deforming),
+    };
+    if let Some(domain) = domain {
+        mesh.use_gimp(domain).map_err(|m| c.err("grid.basis", g.basis, m))?;
+        let ppp = s.solver.ppp;
+        c.require(
+            ppp != Some(PppIntegration::Element),
+            "solver.ppp",
+            PppIntegration::Element,
+            "needs element areas, which the GIMP basis has not: its points integrate the PPP term (use \"points\")",
+        )?;
+    }
 
     // Materials.
     c.require(!s.materials.is_empty(), "materials", "{}", "define at least one material")?;
@@ -534,7 +549,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let box_cells: f64 = (0..D).map(|k| ((hi[k] - lo[k]) / g.cell_size).ceil().max(1.0)).product();
             points_bound += box_cells * kind.elements_per_cell() as f64 * ppc as f64;
             fits(&key("points_per_cell"), &ppc, points_bound)?;
-            let seeds = seed_points(&shape, g.cell_size, ppc, kind, diagonal).map_err(|m| c.err(key("shape"), &shape, m))?;
+            // Under GIMP a box's points sit at its sub-cells' centres, where their domains tile it.
+            let placement = if domain.is_some() { Placement::Uniform } else { Placement::Gauss };
+            let seeds = seed_points(&shape, g.cell_size, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?;
             seeds.into_iter().map(|s| (s, 0)).collect()
         };
         c.require(particles.len() + seeds.len() <= u32::MAX as usize / 2, &key("points_per_cell"), ppc, "too many material points")?;
@@ -610,7 +627,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         rel_tol: sv.rel_tol,
         abs_tol: sv.abs_tol,
         stabilization: sv.stabilization,
-        ppp: sv.ppp,
+        ppp: sv.ppp.unwrap_or(if domain.is_some() { PppIntegration::Points } else { StepSettings::default().ppp }),
         linear_solver: sv.linear_solver,
         reuse_tangent: sv.newton == NewtonName::Adaptive,
         transfer: sv.transfer,
@@ -749,9 +766,9 @@ impl<const D: usize> Built<D> {
         let mesh = &self.model.mesh;
         let mut active = vec![false; mesh.n_nodes()];
         let mut located = crate::step::locate::Located::default();
-        if crate::step::locate::locate(mesh, &self.particles.x, &mut located).is_ok() {
+        if crate::step::locate::locate(mesh, &self.particles, &mut located).is_ok() {
             for &e in &located.active {
-                mesh.element(e as usize).iter().for_each(|&n| active[n as usize] = true);
+                mesh.support(e as usize).iter().for_each(|&n| active[n as usize] = true);
             }
         }
         active

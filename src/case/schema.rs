@@ -67,6 +67,20 @@ pub struct GridSpec {
     /// Simplices only: how each square or cube is split.
     #[serde(default = "default_diagonal")]
     pub diagonal: Diagonal,
+    /// The shape functions points see: the elements' own ("linear", default) or GIMP's over
+    /// each point's domain, undeformed ("gimp") or stretched with the point ("cpgimp"); GIMP
+    /// needs quad or hexahedron cells.
+    #[serde(default)]
+    pub basis: BasisName,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BasisName {
+    #[default]
+    Linear,
+    Gimp,
+    Cpgimp,
 }
 
 fn default_diagonal() -> Diagonal {
@@ -505,8 +519,8 @@ pub struct SolverSpec {
     #[serde(default = "default_stabilization")]
     pub stabilization: f64,
     /// Where the PPP term is integrated: "element" (area) or "points".
-    #[serde(default = "default_ppp")]
-    pub ppp: PppIntegration,
+    #[serde(default)]
+    pub ppp: Option<PppIntegration>,
     /// Velocity transfer: "flip" (incremental) or "apic" (affine).
     #[serde(default)]
     pub transfer: Transfer,
@@ -589,9 +603,6 @@ fn default_linear() -> LinearSolverKind {
 }
 fn default_newton() -> NewtonName {
     if StepSettings::default().reuse_tangent { NewtonName::Adaptive } else { NewtonName::Full }
-}
-fn default_ppp() -> PppIntegration {
-    StepSettings::default().ppp
 }
 fn default_stabilization() -> f64 {
     StepSettings::default().stabilization

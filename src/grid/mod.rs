@@ -7,6 +7,7 @@
 //! location differs (an O(1) index for structured grids, bins otherwise — see [`locate`]).
 
 pub mod element;
+pub mod gimp;
 pub mod locate;
 pub mod periodic;
 pub mod structured;
@@ -16,6 +17,7 @@ pub use structured::{Diagonal, StructuredGrid};
 
 use element::simplex::SimplexGeometry;
 use element::{Cube, Simplex};
+use gimp::Gimp;
 use locate::Locator;
 
 /// A named set of boundary nodes with its outward unit normal (used by slip conditions).
@@ -44,6 +46,20 @@ pub struct Mesh<const D: usize> {
     locator: Locator<D>,
     /// Structured grid description, when the mesh was generated as one.
     pub structured: Option<StructuredGrid<D>>,
+    /// The GIMP supports and domain rule, when the mesh interpolates with that basis
+    /// ([`Self::use_gimp`]); None: each element's own shape functions.
+    gimp: Option<(Gimp<D>, Domain)>,
+}
+
+/// How a GIMP point's domain is sized (see [`gimp`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// The undeformed half-spacing ½ V₀^(1/D) along every axis (uGIMP).
+    Undeformed,
+    /// Stretched along each axis k by the norm r_k of row k of F (the spatial extent of a
+    /// material box's axis fibres), scaled by (J / Π r_k)^(1/D) so that the box keeps the
+    /// point's current volume (cpGIMP).
+    Deforming,
 }
 
 impl<const D: usize> Mesh<D> {
@@ -70,6 +86,7 @@ impl<const D: usize> Mesh<D> {
             simplex: Vec::new(),
             locator: structured.map_or(Locator::None, Locator::Structured),
             structured,
+            gimp: None,
         };
         m.precompute();
         m
@@ -203,6 +220,107 @@ impl<const D: usize> Mesh<D> {
     /// The element containing x and the shape functions there; None outside the mesh.
     pub fn locate(&self, x: [f64; D]) -> Option<(u32, Shape<D>)> {
         self.find(x).map(|(e, xi)| (e, self.shape(e as usize, &xi)))
+    }
+
+    /// Interpolate with the GIMP basis from now on: points are grouped by their 3^D-node
+    /// supports instead of elements. Needs a structured grid of squares or cubes (periodic axes
+    /// set before), two cells at least along each axis.
+    pub fn use_gimp(&mut self, domain: Domain) -> Result<(), String> {
+        let g = self.structured.ok_or("needs a structured grid")?;
+        if self.kind.family() != Family::Cube {
+            return Err(format!("needs square or cube cells, not {}s", self.kind.name()));
+        }
+        self.gimp = Some((Gimp::new(g, std::array::from_fn(|k| self.periods[k].is_some()))?, domain));
+        Ok(())
+    }
+
+    /// The GIMP domain rule, if the mesh interpolates with that basis.
+    pub fn gimp_domain(&self) -> Option<Domain> {
+        self.gimp.as_ref().map(|g| g.1)
+    }
+
+    /// Supports of the basis: the elements, or the GIMP stencils. A point belongs to one support
+    /// and its shape functions are nonzero on that support's nodes only.
+    pub fn n_supports(&self) -> usize {
+        self.gimp.as_ref().map_or_else(|| self.n_elements(), |g| g.0.n_supports())
+    }
+
+    /// Nodes per support.
+    pub fn support_size(&self) -> usize {
+        if self.gimp.is_some() { Gimp::<D>::nodes_per_support() } else { self.kind.nodes() }
+    }
+
+    /// Node ids of support s.
+    #[inline]
+    pub fn support(&self, s: usize) -> &[u32] {
+        match &self.gimp {
+            Some((g, _)) => g.support(s),
+            None => self.element(s),
+        }
+    }
+
+    /// The position of local node a of support s (an element's corner; across a periodic seam
+    /// the one next to the support's other nodes).
+    #[inline]
+    pub fn support_node(&self, s: usize, a: usize) -> [f64; D] {
+        match &self.gimp {
+            Some((g, _)) => g.node_position(s, a),
+            None => self.corner(s, a),
+        }
+    }
+
+    /// The half-widths of a point's GIMP domain from its reference volume and deformation
+    /// gradient (rows and columns beyond D unused); zero under the linear basis.
+    pub fn half_widths(&self, volume0: f64, f: &crate::math::tensor::Mat3) -> [f64; D] {
+        let Some((_, domain)) = &self.gimp else { return [0.0; D] };
+        let l0 = 0.5 * volume0.powf(1.0 / D as f64);
+        match domain {
+            Domain::Undeformed => [l0; D],
+            Domain::Deforming => {
+                let r: [f64; D] = std::array::from_fn(|k| (0..D).map(|j| f[(k, j)] * f[(k, j)]).sum::<f64>().sqrt());
+                let block: [[f64; D]; D] = std::array::from_fn(|i| std::array::from_fn(|j| f[(i, j)]));
+                let scale = (crate::math::dim::det(&block).abs() / r.iter().product::<f64>()).powf(1.0 / D as f64);
+                r.map(|rk| l0 * rk * scale)
+            }
+        }
+    }
+
+    /// The support holding x and x's local coordinates there; None outside the mesh.
+    #[inline]
+    pub fn find_support(&self, x: [f64; D]) -> Option<(u32, [f64; D])> {
+        match &self.gimp {
+            Some((g, _)) => g.find(x),
+            None => self.find(x),
+        }
+    }
+
+    /// Shape functions and spatial gradients on support s at local coordinates ξ, for a point
+    /// of domain half-widths `half` (GIMP only).
+    #[inline]
+    pub fn support_shape(&self, s: usize, xi: &[f64; D], half: &[f64; D]) -> Shape<D> {
+        match &self.gimp {
+            Some((g, _)) => g.shape(s, xi, half),
+            None => self.shape(s, xi),
+        }
+    }
+
+    /// Shape function values on support s (the same numbers as [`Self::support_shape`]'s).
+    #[inline]
+    pub fn support_values(&self, s: usize, xi: &[f64; D], half: &[f64; D]) -> [f64; MAX_NODES] {
+        match &self.gimp {
+            Some((g, _)) => g.values(s, xi, half),
+            None => self.values(xi),
+        }
+    }
+
+    /// The value of shape function `a` on support s (the same number as
+    /// [`Self::support_values`]' entry a).
+    #[inline]
+    pub fn support_value(&self, s: usize, a: usize, xi: &[f64; D], half: &[f64; D]) -> f64 {
+        match &self.gimp {
+            Some((g, _)) => g.value(s, a, xi, half),
+            None => self.value(a, xi),
+        }
     }
 
     pub fn side(&self, name: &str) -> Option<&Side<D>> {

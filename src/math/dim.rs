@@ -7,8 +7,8 @@
 //! Vectors are plain `[f64; D]` (Copy, stack-allocated, and what the case files and VTK already
 //! speak). A `Dim` trait with associated types was the alternative; on stable Rust an associated
 //! const cannot size an array, so it would need a type-level-number crate for every array the
-//! core holds, for no gain in what can be expressed. Per-element arrays are sized by the largest
-//! element of any dimension ([`crate::grid::MAX_NODES`] = 8, the hexahedron) and loops run over
+//! core holds, for no gain in what can be expressed. Per-support arrays are sized by the largest
+//! support of any dimension ([`crate::grid::MAX_NODES`] = 27, the 3D GIMP stencil) and loops run over
 //! the actual node count.
 //!
 //! Tensors stay 3×3 in both dimensions ([`crate::math::tensor`]): in plane strain the in-plane block

@@ -18,7 +18,7 @@
 //!   layers — with an n × n × n Gauss rule in (r, θ, z) weighted by r: the rule integrates r
 //!   exactly, so the volume is exactly ½ (θ₁ − θ₀) R² H.
 
-use crate::grid::element::quadrature::{self, QuadraturePoint};
+use crate::grid::element::quadrature::{self, Placement, QuadraturePoint};
 use crate::grid::element::{ElementKind, ReferenceElement, polygon_area};
 use crate::grid::{Diagonal, StructuredGrid};
 use crate::particles::mesh_body::MeshBody;
@@ -128,6 +128,7 @@ pub fn seed_points<const D: usize>(
     count: usize,
     kind: ElementKind,
     diagonal: Diagonal,
+    placement: Placement,
 ) -> Result<Vec<Seed<D>>, String> {
     match shape {
         BodyShape::Box { min, max } => {
@@ -135,7 +136,7 @@ pub fn seed_points<const D: usize>(
             let cell: [f64; D] = std::array::from_fn(|k| (max[k] - min[k]) / cells[k] as f64);
             let body = StructuredGrid { origin: *min, cell, cells, kind, diagonal }.build();
             let rule = kind
-                .point_rule(count)
+                .point_rule_placed(count, placement)
                 .ok_or_else(|| format!("{count} points per cell is not a {} rule (use one of {:?})", kind.name(), kind.point_counts()))?;
             let mut out = Vec::with_capacity(body.n_elements() * rule.len());
             with_family!(kind, E => {
@@ -411,7 +412,7 @@ mod tests {
         // Seed geometry: 0.15 m is 37.5 cells of 0.004 m.
         let shape = BodyShape::Box { min: [-0.1, 0.0], max: [0.1, 0.15] };
         for (kind, n) in [(ElementKind::Tri3, 12), (ElementKind::Quad4, 4)] {
-            let pts = seed_points(&shape, 0.004, n, kind, Diagonal::Right).unwrap();
+            let pts = seed_points(&shape, 0.004, n, kind, Diagonal::Right, Placement::Gauss).unwrap();
             let vol: f64 = pts.iter().map(|s| s.volume).sum();
             // Exact up to the round-off of summing ~10⁵ terms.
             assert!((vol - 0.03).abs() < 1e-12 * 0.03, "{vol}");
@@ -425,8 +426,15 @@ mod tests {
     fn polygon_volume_is_exact() {
         // An L-shape (non-convex) given clockwise.
         let l = vec![[0.0, 0.0], [0.0, 2.0], [1.0, 2.0], [1.0, 1.0], [2.0, 1.0], [2.0, 0.0]];
-        let pts = seed_points::<2>(&BodyShape::Polygon { vertices: l.clone(), holes: vec![] }, 0.3, 6, ElementKind::Tri3, Diagonal::Right)
-            .unwrap();
+        let pts = seed_points::<2>(
+            &BodyShape::Polygon { vertices: l.clone(), holes: vec![] },
+            0.3,
+            6,
+            ElementKind::Tri3,
+            Diagonal::Right,
+            Placement::Gauss,
+        )
+        .unwrap();
         let vol: f64 = pts.iter().map(|s| s.volume).sum();
         assert!((vol - 3.0).abs() < 1e-12);
         assert!(pts.iter().all(|s| !(s.x[0] > 1.0 && s.x[1] > 1.0)), "a point outside the L");
@@ -440,7 +448,7 @@ mod tests {
         let b = BodyShape::Box { min: [0.3, 0.0], max: [0.5, 0.2] };
         let l = BodyShape::Polygon { vertices: vec![[0.0, 0.2], [0.3, 0.2], [0.3, 0.5], [0.15, 0.35], [0.0, 0.5]], holes: vec![] };
         for (shape, others) in [(&a, [&b, &l]), (&b, [&a, &l]), (&l, [&a, &b])] {
-            let seeds = seed_points(shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
+            let seeds = seed_points(shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right, Placement::Gauss).unwrap();
             assert!(seeds.iter().all(|s| shape.contains(&s.x)));
             assert!(others.iter().all(|o| seeds.iter().all(|s| !o.contains(&s.x))));
         }
@@ -448,7 +456,7 @@ mod tests {
         assert!(!l.contains(&[0.15, 0.45]) && l.contains(&[0.15, 0.3]));
         // A quarter cylinder about z: inside radially, axially and in its sector only.
         let c = BodyShape::Cylinder { base: [0.0; 3], axis: 2, radius: 0.1, height: 0.2, sector: [0.0, std::f64::consts::FRAC_PI_2] };
-        let seeds = seed_points(&c, 0.02, 8, ElementKind::Hex8, Diagonal::Right).unwrap();
+        let seeds = seed_points(&c, 0.02, 8, ElementKind::Hex8, Diagonal::Right, Placement::Gauss).unwrap();
         assert!(seeds.iter().all(|s| c.contains(&s.x)));
         assert!(!c.contains(&[-0.01, 0.05, 0.1]) && !c.contains(&[0.05, 0.05, 0.21]) && !c.contains(&[0.08, 0.08, 0.1]));
         let whole = BodyShape::Cylinder { base: [0.0; 3], axis: 2, radius: 0.1, height: 0.2, sector: [0.0, std::f64::consts::TAU] };
@@ -469,7 +477,7 @@ mod tests {
         ];
         for holes in cases {
             let shape = BodyShape::Polygon { vertices: square.clone(), holes: holes.clone() };
-            let seeds = seed_points::<2>(&shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap();
+            let seeds = seed_points::<2>(&shape, 0.05, 6, ElementKind::Tri3, Diagonal::Right, Placement::Gauss).unwrap();
             let vol: f64 = seeds.iter().map(|s| s.volume).sum();
             // Exact up to the round-off of the triangulation (1e-12).
             assert!((vol - shape.measure()).abs() < 1e-12, "{vol} against {}", shape.measure());
@@ -480,16 +488,20 @@ mod tests {
             }
         }
         let outside = BodyShape::Polygon { vertices: square.clone(), holes: vec![vec![[0.9, 0.9], [1.2, 0.9], [1.2, 1.2]]] };
-        assert!(seed_points::<2>(&outside, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap_err().contains("not inside"));
+        assert!(
+            seed_points::<2>(&outside, 0.05, 6, ElementKind::Tri3, Diagonal::Right, Placement::Gauss).unwrap_err().contains("not inside")
+        );
         let overlapping = BodyShape::Polygon { vertices: square, holes: vec![octagon(0.4, 0.5, 0.2), octagon(0.5, 0.5, 0.2)] };
-        assert!(seed_points::<2>(&overlapping, 0.05, 6, ElementKind::Tri3, Diagonal::Right).unwrap_err().contains("overlap"));
+        assert!(
+            seed_points::<2>(&overlapping, 0.05, 6, ElementKind::Tri3, Diagonal::Right, Placement::Gauss).unwrap_err().contains("overlap")
+        );
     }
 
     #[test]
     fn box_and_cylinder_volumes_are_exact_in_3d() {
         let shape = BodyShape::Box { min: [-0.1, 0.0, 0.02], max: [0.1, 0.15, 0.1] };
         for (kind, n, per_cell) in [(ElementKind::Tet4, 4, 24), (ElementKind::Hex8, 8, 8), (ElementKind::Hex8, 27, 27)] {
-            let pts = seed_points(&shape, 0.01, n, kind, Diagonal::Alternate).unwrap();
+            let pts = seed_points(&shape, 0.01, n, kind, Diagonal::Alternate, Placement::Gauss).unwrap();
             let vol: f64 = pts.iter().map(|s| s.volume).sum();
             assert!((vol - 0.2 * 0.15 * 0.08).abs() < 1e-13, "{kind:?}: {vol}");
             assert_eq!(pts.len(), 20 * 15 * 8 * per_cell);
@@ -499,7 +511,7 @@ mod tests {
         let turn = [0.0, std::f64::consts::TAU];
         let cyl = BodyShape::Cylinder { base: [0.5, 0.5, 0.0], axis: 2, radius: 0.1, height: 0.07, sector: turn };
         for n in [1, 8, 27] {
-            let pts = seed_points(&cyl, 0.01, n, ElementKind::Hex8, Diagonal::Right).unwrap();
+            let pts = seed_points(&cyl, 0.01, n, ElementKind::Hex8, Diagonal::Right, Placement::Gauss).unwrap();
             let vol: f64 = pts.iter().map(|s| s.volume).sum();
             assert!((vol - cyl.measure()).abs() < 1e-13 * cyl.measure(), "{n}: {vol} vs {}", cyl.measure());
             let inside = |s: &Seed<3>| ((s.x[0] - 0.5).powi(2) + (s.x[1] - 0.5).powi(2)).sqrt() < 0.1 && s.x[2] > 0.0 && s.x[2] < 0.07;
@@ -508,13 +520,13 @@ mod tests {
             let cx: f64 = pts.iter().map(|s| s.volume * s.x[0]).sum::<f64>() / vol;
             assert!((cx - 0.5).abs() < 1e-12);
         }
-        assert!(seed_points(&cyl, 0.01, 4, ElementKind::Tet4, Diagonal::Right).is_err());
+        assert!(seed_points(&cyl, 0.01, 4, ElementKind::Tet4, Diagonal::Right, Placement::Gauss).is_err());
         let flat = BodyShape::Cylinder { base: [0.0; 2], axis: 1, radius: 0.1, height: 0.1, sector: turn };
-        assert!(seed_points::<2>(&flat, 0.01, 8, ElementKind::Quad4, Diagonal::Right).is_err());
+        assert!(seed_points::<2>(&flat, 0.01, 8, ElementKind::Quad4, Diagonal::Right, Placement::Gauss).is_err());
         // A quarter about y: a quarter of the volume, inside its bounding box.
         let quarter = [0.0, std::f64::consts::FRAC_PI_2];
         let q = BodyShape::Cylinder { base: [0.0, 0.1, 0.0], axis: 1, radius: 0.1, height: 0.05, sector: quarter };
-        let pts = seed_points(&q, 0.01, 8, ElementKind::Hex8, Diagonal::Right).unwrap();
+        let pts = seed_points(&q, 0.01, 8, ElementKind::Hex8, Diagonal::Right, Placement::Gauss).unwrap();
         let vol: f64 = pts.iter().map(|s| s.volume).sum();
         assert!((vol - 0.25 * std::f64::consts::PI * 0.01 * 0.05).abs() < 1e-13 * vol);
         let (lo, hi) = q.bounds();

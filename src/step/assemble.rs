@@ -141,7 +141,7 @@ pub fn nodal_internal_forces<const D: usize>(
     out.resize(wanted.len(), [0.0; D]);
     let (nd, ndn) = (inp.scatter.ndof_e, inp.scatter.ndn);
     let elements: Vec<usize> = (0..inp.located.active.len())
-        .filter(|&ei| inp.mesh.element(inp.located.active[ei] as usize).iter().any(|&n| wanted[n as usize]))
+        .filter(|&ei| inp.mesh.support(inp.located.active[ei] as usize).iter().any(|&n| wanted[n as usize]))
         .collect();
     // One buffer of element vectors, filled in parallel.
     let mut blocks = vec![0.0; elements.len() * nd];
@@ -151,7 +151,7 @@ pub fn nodal_internal_forces<const D: usize>(
         element(inp, ei, du, pi, false, local).expect("an assembled iterate does not invert an element");
     });
     for (&ei, r) in elements.iter().zip(blocks.chunks(nd)) {
-        for (a, &n) in inp.mesh.element(inp.located.active[ei] as usize).iter().enumerate() {
+        for (a, &n) in inp.mesh.support(inp.located.active[ei] as usize).iter().enumerate() {
             for c in 0..D {
                 out[n as usize][c] += r[a * ndn + c];
             }
@@ -238,7 +238,7 @@ fn element<const D: usize>(
 ) -> Result<(), InvertedAt> {
     let loc = inp.located;
     let e = loc.active[ei] as usize;
-    let nodes = inp.mesh.element(e);
+    let nodes = inp.mesh.support(e);
     let nn = nodes.len();
     let mut du_e = [[0.0; D]; MAX_NODES];
     let mut pi_e = [0.0; MAX_NODES];
@@ -251,7 +251,7 @@ fn element<const D: usize>(
     let ps = inp.particles;
     for &p in pts {
         let p = p as usize;
-        let shape = inp.mesh.shape(e, &loc.xi[p]);
+        let shape = loc.shape(inp.mesh, p);
         let input = PointInput {
             nn,
             shape: &shape,
@@ -270,9 +270,10 @@ fn element<const D: usize>(
         let proj = pts.iter().map(|&p| {
             let p = p as usize;
             let g = inp.materials[ps.material[p] as usize].law.shear_modulus();
-            mixed::ProjectionPoint { n: inp.mesh.values(&loc.xi[p]), weight: ps.volume0[p], alpha: inp.stabilization / g }
+            mixed::ProjectionPoint { n: loc.values(inp.mesh, p), weight: ps.volume0[p], alpha: inp.stabilization / g }
         });
-        match inp.ppp {
+        // A GIMP support has no element area of its own: its points integrate the term.
+        match if inp.mesh.gimp_domain().is_some() { PppIntegration::Points } else { inp.ppp } {
             PppIntegration::Points => mixed::add_stabilization(&mut local, D + 1, nn, proj, &pi_e, tangent),
             PppIntegration::Element => {
                 // α of the element: the volume-weighted mean of its points' stabilization / G.

@@ -43,7 +43,7 @@ pub fn g2p<const D: usize>(
     integ: &Integrator,
 ) -> (f64, f64) {
     let mesh = &model.mesh;
-    let nne = mesh.kind.nodes();
+    let nne = mesh.support_size();
     let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, volume0, .. } = particles;
     let (material, volume0) = (&*material, &*volume0);
     let (travel2, plastic) = (x, u, v, a, f, history, stress, mean_stress, regime)
@@ -51,8 +51,8 @@ pub fn g2p<const D: usize>(
         .enumerate()
         .map(|(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
             let e = located.elem[p] as usize;
-            let nodes = mesh.element(e);
-            let shape = mesh.shape(e, &located.xi[p]);
+            let nodes = mesh.support(e);
+            let shape = located.shape(mesh, p);
             let law = &model.materials[material[p] as usize].law;
             let (mut du_e, mut pi_e) = ([[0.0; D]; MAX_NODES], [0.0; MAX_NODES]);
             for k in 0..nne {

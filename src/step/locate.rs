@@ -1,11 +1,14 @@
-//! Phase 1: locate every material point in the background mesh and group the points by element.
+//! Phase 1: locate every material point in the background mesh and group the points by element
+//! — by the support of the mesh's basis: an element, or a GIMP stencil ([`crate::grid::gimp`]),
+//! whose points also get their domain's half-widths here.
 //!
 //! The grouping is a stable counting sort by element id: within an element the points keep their
 //! storage order. Every later loop runs over elements in increasing id and over their points in
 //! that order, so all sums are done in one fixed order whatever the thread count.
 
-use crate::grid::Mesh;
+use crate::grid::{MAX_NODES, Mesh, Shape};
 use crate::math::dim::pad;
+use crate::particles::Particles;
 use rayon::prelude::*;
 
 #[derive(Clone, Debug)]
@@ -16,6 +19,9 @@ pub struct Located<const D: usize> {
     /// functions and gradients ([`Mesh::shape`]), which every phase recomputes where it needs
     /// them rather than storing 8 values and 24 gradients per point.
     pub xi: Vec<[f64; D]>,
+    /// Half-widths of each point's domain under the GIMP basis (fixed for the step); empty
+    /// under the linear basis.
+    pub half: Vec<[f64; D]>,
     /// Point ids grouped by element.
     pub order: Vec<u32>,
     /// Elements holding at least one point, in increasing id.
@@ -26,7 +32,33 @@ pub struct Located<const D: usize> {
 
 impl<const D: usize> Default for Located<D> {
     fn default() -> Self {
-        Self { elem: Vec::new(), xi: Vec::new(), order: Vec::new(), active: Vec::new(), start: Vec::new() }
+        Self { elem: Vec::new(), xi: Vec::new(), half: Vec::new(), order: Vec::new(), active: Vec::new(), start: Vec::new() }
+    }
+}
+
+impl<const D: usize> Located<D> {
+    /// Point p's domain half-widths (zero under the linear basis, which has none).
+    #[inline]
+    pub fn half(&self, p: usize) -> [f64; D] {
+        self.half.get(p).copied().unwrap_or([0.0; D])
+    }
+
+    /// Point p's shape functions and gradients on its support.
+    #[inline]
+    pub fn shape(&self, mesh: &Mesh<D>, p: usize) -> Shape<D> {
+        mesh.support_shape(self.elem[p] as usize, &self.xi[p], &self.half(p))
+    }
+
+    /// Point p's shape function values on its support.
+    #[inline]
+    pub fn values(&self, mesh: &Mesh<D>, p: usize) -> [f64; MAX_NODES] {
+        mesh.support_values(self.elem[p] as usize, &self.xi[p], &self.half(p))
+    }
+
+    /// The value of point p's shape function a on its support.
+    #[inline]
+    pub fn value(&self, mesh: &Mesh<D>, a: usize, p: usize) -> f64 {
+        mesh.support_value(self.elem[p] as usize, a, &self.xi[p], &self.half(p))
     }
 }
 
@@ -38,12 +70,13 @@ pub struct Outside {
     pub x: [f64; 3],
 }
 
-pub fn locate<const D: usize>(mesh: &Mesh<D>, x: &[[f64; D]], out: &mut Located<D>) -> Result<(), Outside> {
+pub fn locate<const D: usize>(mesh: &Mesh<D>, particles: &Particles<D>, out: &mut Located<D>) -> Result<(), Outside> {
+    let x = &particles.x;
     let n = x.len();
     out.elem.resize(n, 0);
     out.xi.resize(n, [0.0; D]);
     let found: Result<(), Outside> =
-        out.elem.par_iter_mut().zip(out.xi.par_iter_mut()).enumerate().try_for_each(|(p, (e, s))| match mesh.find(x[p]) {
+        out.elem.par_iter_mut().zip(out.xi.par_iter_mut()).enumerate().try_for_each(|(p, (e, s))| match mesh.find_support(x[p]) {
             Some((el, xi)) => {
                 *e = el;
                 *s = xi;
@@ -53,10 +86,14 @@ pub fn locate<const D: usize>(mesh: &Mesh<D>, x: &[[f64; D]], out: &mut Located<
         });
     if found.is_err() {
         // Report the first point (in storage order) that left, whichever thread saw one first.
-        let p = (0..n).find(|&p| mesh.find(x[p]).is_none()).unwrap_or(0);
+        let p = (0..n).find(|&p| mesh.find_support(x[p]).is_none()).unwrap_or(0);
         return Err(Outside { particle: p, x: pad(x[p]) });
     }
-    let ne = mesh.n_elements();
+    out.half.clear();
+    if mesh.gimp_domain().is_some() {
+        out.half.extend((0..n).map(|p| mesh.half_widths(particles.volume0[p], &particles.f[p])));
+    }
+    let ne = mesh.n_supports();
     let mut count = vec![0u32; ne + 1];
     for &e in &out.elem {
         count[e as usize + 1] += 1;

@@ -129,8 +129,8 @@ struct System {
 
 impl System {
     fn new<const D: usize>(mesh: &crate::grid::Mesh<D>, active: Vec<u32>, dofs: DofMap) -> Self {
-        let elements = active.iter().map(|&e| mesh.element(e as usize));
-        let (pattern, scatter) = Pattern::build(elements, mesh.kind.nodes(), &dofs);
+        let elements = active.iter().map(|&e| mesh.support(e as usize));
+        let (pattern, scatter) = Pattern::build(elements, mesh.support_size(), &dofs);
         let mut eq = vec![(0u32, 0u8); dofs.n_free];
         for node in 0..mesh.n_nodes() {
             for c in 0..dofs.ndn {
@@ -218,14 +218,14 @@ fn local_error<const D: usize>(
         }
     }
     let a_new = &*a_new;
-    let nne = mesh.kind.nodes();
+    let nne = mesh.support_size();
     // Per point, then summed in point order: the same sums for any thread count.
     let terms: Vec<(f64, f64)> = (0..particles.len())
         .into_par_iter()
         .map(|p| {
             let e = located.elem[p] as usize;
-            let nodes = mesh.element(e);
-            let shape = mesh.shape(e, &located.xi[p]);
+            let nodes = mesh.support(e);
+            let shape = located.shape(mesh, p);
             let (mut a, mut d) = ([0.0; D], [0.0; D]);
             for k in 0..nne {
                 let i = nodes[k] as usize;
@@ -332,7 +332,7 @@ impl<const D: usize> Stepper<D> {
     /// that step, which started at `last_start`, as the step itself built it.
     pub fn restore(&mut self, model: &Model<D>, state: StepperState, last_start: f64) -> Result<(), String> {
         let nn = model.mesh.n_nodes();
-        let ne = model.mesh.n_elements();
+        let ne = model.mesh.n_supports();
         for (what, len) in [("pressures", state.pressure.len()), ("active nodes", state.active_nodes.len())] {
             if len != 0 && len != nn {
                 return Err(format!("holds {len} {what} for a grid of {nn} nodes"));
@@ -396,11 +396,7 @@ impl<const D: usize> Stepper<D> {
         }
 
         let clock = Instant::now();
-        locate::locate(mesh, &particles.x, &mut self.located).map_err(|o| StepError::OutsideGrid {
-            particle: o.particle,
-            x: o.x,
-            dim: D,
-        })?;
+        locate::locate(mesh, particles, &mut self.located).map_err(|o| StepError::OutsideGrid { particle: o.particle, x: o.x, dim: D })?;
         times.locate = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();

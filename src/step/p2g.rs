@@ -71,11 +71,11 @@ pub fn p2g<const D: usize>(
     reset(&mut out.a);
     out.f_ext.clear();
     out.f_ext.extend_from_slice(nodal_forces);
-    let nne = mesh.kind.nodes();
+    let nne = mesh.support_size();
     // Node → (active element, local node), in increasing element order.
     let mut start = vec![0u32; nn + 1];
     for &e in &located.active {
-        for &i in mesh.element(e as usize) {
+        for &i in mesh.support(e as usize) {
             start[i as usize + 1] += 1;
         }
     }
@@ -85,7 +85,7 @@ pub fn p2g<const D: usize>(
     let mut incident = vec![(0u32, 0u8); start[nn] as usize];
     let mut fill = start.clone();
     for (k, &e) in located.active.iter().enumerate() {
-        for (a, &i) in mesh.element(e as usize).iter().enumerate() {
+        for (a, &i) in mesh.support(e as usize).iter().enumerate() {
             incident[fill[i as usize] as usize] = (k as u32, a as u8);
             fill[i as usize] += 1;
         }
@@ -98,10 +98,10 @@ pub fn p2g<const D: usize>(
                 let k = k as usize;
                 // The corner's own position (across a periodic seam, not its node's image), for
                 // the affine fields: the same for every point of the element.
-                let corner = mesh.corner(located.active[k] as usize, a as usize);
+                let corner = mesh.support_node(located.active[k] as usize, a as usize);
                 for &p in &located.order[located.start[k] as usize..located.start[k + 1] as usize] {
                     let p = p as usize;
-                    let n = mesh.value(a as usize, &located.xi[p]);
+                    let n = located.value(mesh, a as usize, p);
                     let w = n * particles.mass[p];
                     *mass += w;
                     *pi += w * particles.mean_stress[p];
@@ -132,7 +132,7 @@ pub fn p2g<const D: usize>(
     out.active.clear();
     out.active.resize(nn, false);
     for &e in &located.active {
-        for &i in mesh.element(e as usize) {
+        for &i in mesh.support(e as usize) {
             out.active[i as usize] = out.mass[i as usize] > m_ref;
         }
     }

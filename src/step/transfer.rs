@@ -65,11 +65,11 @@ pub fn update_affine<const D: usize>(
     v_nodal: &[[f64; D]],
     affine: &mut [Affine<D>],
 ) {
-    let nne = mesh.kind.nodes();
+    let nne = mesh.support_size();
     affine.par_iter_mut().enumerate().for_each(|(p, out)| {
         let e = located.elem[p] as usize;
-        let nodes = mesh.element(e);
-        let shape = mesh.shape(e, &located.xi[p]);
+        let nodes = mesh.support(e);
+        let shape = located.shape(mesh, p);
         // ∂v/∂X on the grid at the start of the step, and f = ∂x_n+1/∂x_n = I + ∂Δu/∂x_n.
         let (mut c, mut f) = ([[0.0; D]; D], nalgebra::SMatrix::<f64, D, D>::identity());
         for k in 0..nne {
@@ -100,11 +100,13 @@ pub fn angular_momentum<const D: usize>(mesh: &Mesh<D>, particles: &Particles<D>
         let r: [f64; D] = std::array::from_fn(|k| particles.x[p][k] - centre[k]);
         let (r, v) = (lift(&r), lift(&particles.v[p]));
         let mut lp = [r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2], r[0] * v[1] - r[1] * v[0]];
-        if let (Some(c), Some((e, shape))) = (particles.affine.get(p), mesh.locate(particles.x[p])) {
+        if let (Some(c), Some((e, xi))) = (particles.affine.get(p), mesh.find_support(particles.x[p])) {
+            let half = mesh.half_widths(particles.volume0[p], &particles.f[p]);
+            let shape = mesh.support_shape(e as usize, &xi, &half);
             // C D with D = Σ N r rᵀ, r = x_I − x_p.
             let mut cd = [[0.0; 3]; 3];
-            for k in 0..mesh.kind.nodes() {
-                let xi = mesh.corner(e as usize, k);
+            for k in 0..mesh.support_size() {
+                let xi = mesh.support_node(e as usize, k);
                 let ri: [f64; D] = std::array::from_fn(|s| xi[s] - particles.x[p][s]);
                 let cr = apply(&c.v, &ri);
                 for a in 0..D {

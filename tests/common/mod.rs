@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests: small models built in code, in 2D or 3D.
 #![allow(dead_code)]
 
+use talus::grid::element::quadrature::Placement;
 use talus::grid::{Diagonal, ElementKind, Mesh, StructuredGrid};
 use talus::material::{Law, Material, NeoHookean};
 use talus::model::{Model, SideCondition};
@@ -29,7 +30,9 @@ pub fn fill_box<const D: usize>(
     velocity: [f64; D],
 ) {
     let (kind, diagonal) = (model.mesh.kind, model.mesh.structured.map(|g| g.diagonal).unwrap_or(Diagonal::Right));
-    let seeds = seed_points(&BodyShape::Box { min, max }, h, ppc, kind, diagonal).unwrap();
+    // GIMP's point domains tile the box when the points sit at the sub-cell centres.
+    let placement = if model.mesh.gimp_domain().is_some() { Placement::Uniform } else { Placement::Gauss };
+    let seeds = seed_points(&BodyShape::Box { min, max }, h, ppc, kind, diagonal, placement).unwrap();
     p.add_body(&seeds, model.materials[0].density, velocity, 0, 0);
 }
 

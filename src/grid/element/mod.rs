@@ -9,7 +9,8 @@
 //! [`ElementKind`].
 //!
 //! A point's shape functions and spatial gradients are a [`Shape`]: arrays sized for the largest
-//! element ([`MAX_NODES`] = 8), of which the first `kind.nodes()` entries are used.
+//! support ([`MAX_NODES`] = 27, the 3D GIMP stencil), of which the first `kind.nodes()` entries (or
+//! the support's node count) are used.
 
 pub mod cube;
 pub mod quadrature;
@@ -19,8 +20,9 @@ pub use cube::Cube;
 pub use quadrature::QuadraturePoint;
 pub use simplex::{Simplex, SimplexGeometry};
 
-/// Largest number of nodes per element (the hexahedron).
-pub const MAX_NODES: usize = 8;
+/// Largest number of nodes a point's shape functions reach: the 27-node support of the GIMP
+/// basis in 3D (an element has 8 at most, the hexahedron).
+pub const MAX_NODES: usize = 27;
 
 /// Tolerance on natural coordinates for "inside" tests (points on faces belong to both sides).
 pub const INSIDE_TOL: f64 = 1e-10;
@@ -128,11 +130,18 @@ impl ElementKind {
 
     /// The point-placement rule with `count` points (None if this kind has none).
     pub fn point_rule(self, count: usize) -> Option<Vec<QuadraturePoint>> {
-        match self {
-            ElementKind::Tri3 => quadrature::triangle(count),
-            ElementKind::Tet4 => quadrature::tetrahedron(count),
-            ElementKind::Quad4 => quadrature::cube(2, count),
-            ElementKind::Hex8 => quadrature::cube(3, count),
+        self.point_rule_placed(count, quadrature::Placement::Gauss)
+    }
+
+    /// The rule with `count` points placed as `placement` says (cubes; simplices have Gauss
+    /// rules only, None otherwise).
+    pub fn point_rule_placed(self, count: usize, placement: quadrature::Placement) -> Option<Vec<QuadraturePoint>> {
+        match (self, placement) {
+            (ElementKind::Tri3, quadrature::Placement::Gauss) => quadrature::triangle(count),
+            (ElementKind::Tet4, quadrature::Placement::Gauss) => quadrature::tetrahedron(count),
+            (ElementKind::Quad4, _) => quadrature::cube_placed(2, count, placement),
+            (ElementKind::Hex8, _) => quadrature::cube_placed(3, count, placement),
+            _ => None,
         }
     }
 }

@@ -14,7 +14,10 @@
 //! λ = (a, b, b, b), a = (5 + 3√5)/20, b = (5 − √5)/20 — the classical rule of Hammer, Marlowe
 //! & Stroud 1956).
 //!
-//! Cube rules: n^D Gauss-Legendre points, n = 1…5 (2D) and 1…4 (3D), degree 2n − 1 per axis.
+//! Cube rules: n^D Gauss-Legendre points, n = 1…5 (2D) and 1…4 (3D), degree 2n − 1 per axis;
+//! or, [`Placement::Uniform`], the n^D centres of the cell's equal sub-cells with equal weights
+//! (the midpoint rule, degree 1): the placement the GIMP basis needs, whose point domains then
+//! tile the body ([`crate::grid::gimp`]).
 
 /// One quadrature point and its weight normalised to the cell's volume. Coordinates:
 /// barycentric (λ₀, …, λ_D) on simplices, natural ξ ∈ [−1, 1]^D on cubes (first D entries).
@@ -22,6 +25,15 @@
 pub struct QuadraturePoint {
     pub coords: [f64; 4],
     pub weight: f64,
+}
+
+/// Where a cube cell's points go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Placement {
+    /// At the Gauss-Legendre points.
+    Gauss,
+    /// At the centres of n^D equal sub-cells.
+    Uniform,
 }
 
 /// Point counts with a triangle rule.
@@ -118,11 +130,19 @@ pub fn gauss_legendre(n: usize) -> Option<(Vec<f64>, Vec<f64>)> {
 /// n^dim tensor Gauss rule (count = n^dim, n ≤ 5 in 2D, ≤ 4 in 3D); coords[..dim] = ξ (the first
 /// axis fastest), weights sum to 1.
 pub fn cube(dim: usize, count: usize) -> Option<Vec<QuadraturePoint>> {
+    cube_placed(dim, count, Placement::Gauss)
+}
+
+/// n^dim points placed as `placement` says (same counts as [`cube`]).
+pub fn cube_placed(dim: usize, count: usize, placement: Placement) -> Option<Vec<QuadraturePoint>> {
     let n = (1..=5).find(|n: &usize| n.pow(dim as u32) == count)?;
     if dim == 3 && n > 4 {
         return None;
     }
-    let (x, w) = gauss_legendre(n)?;
+    let (x, w) = match placement {
+        Placement::Gauss => gauss_legendre(n)?,
+        Placement::Uniform => ((0..n).map(|i| -1.0 + (2 * i + 1) as f64 / n as f64).collect(), vec![2.0 / n as f64; n]),
+    };
     let scale = (1usize << dim) as f64;
     let mut q = Vec::with_capacity(count);
     for idx in 0..count {
