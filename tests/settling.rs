@@ -1,0 +1,76 @@
+//! Settling to the static equilibrium (issue #11): a Neo-Hookean cantilever of the kind of
+//! `cases/cantilever.toml` (L = 1 m, depth t = 0.1 m, E = 10 MPa, ν = 0.3, ρ = 1000 kg/m³,
+//! clamped on the grid's left side, plane strain, quads with 4 points per cell) under gravity.
+//! Its static tip deflection from one quasi-static step converges with h (0.1301, 0.1320,
+//! 0.1326 m at 0.025 / 0.0125 / 0.00625 m cells on cpGIMP; the large-deflection Timoshenko
+//! estimate is 0.1338 m: q L⁴ / 8 E' I = 0.1339 m less 1.2% for the finite rotation, plus
+//! 1.1% of shear). What the tests measure is what re-mapping and the dynamic path do to it.
+
+mod common;
+use common::*;
+use talus::grid::{Diagonal, Domain, ElementKind};
+use talus::model::{Model, SideCondition};
+use talus::particles::Particles;
+use talus::step::{StepSettings, Stepper, TimeScheme};
+
+/// The mean vertical displacement of the tip points (those at the largest x) after `steps`
+/// steps: quasi-static steps of the whole load (each from where the last left the points), or
+/// Bossak (α_m = −0.3) steps of Δt = `dt` from rest.
+fn tip(h: f64, gimp: Option<Domain>, dynamic: Option<f64>, steps: usize) -> f64 {
+    let mut mesh = grid([0.0, -0.6], [1.2, 0.2], h, ElementKind::Quad4, Diagonal::Right);
+    if let Some(d) = gimp {
+        mesh.use_gimp(d).unwrap();
+    }
+    let mut model = Model::new(mesh, vec![neo_hookean(1000.0, 10e6, 0.3)], [0.0, -9.81]);
+    model.constrain("left", SideCondition::Fixed).unwrap();
+    let mut p = Particles::default();
+    fill_box(&model, &mut p, [0.0, 0.0], [1.0, 0.1], h, 4, [0.0, 0.0]);
+    let xmax = p.x.iter().map(|x| x[0]).fold(0.0, f64::max);
+    let tips: Vec<usize> = (0..p.len()).filter(|&i| (p.x[i][0] - xmax).abs() < 1e-9).collect();
+    let (scheme, dt) = match dynamic {
+        Some(dt) => (TimeScheme::Bossak { alpha_m: -0.3 }, dt),
+        None => (TimeScheme::QuasiStatic, 1.0),
+    };
+    let mut st = Stepper::new(StepSettings { scheme, rel_tol: 1e-8, max_iterations: 60, ..Default::default() });
+    for k in 0..steps {
+        st.step(&model, &mut p, k as f64 * dt, dt).unwrap_or_else(|e| panic!("{gimp:?} h = {h}, step {k}: {e}"));
+    }
+    tips.iter().map(|&i| p.u[i][1]).sum::<f64>() / tips.len() as f64
+}
+
+#[test]
+fn re_mapped_static_steps_converge_on_gimp() {
+    // Five quasi-static steps, each re-mapping the points the last one moved: the drift from
+    // the one-step answer is the quadrature change of the moved points (the 2nd step makes all
+    // of it; the 3rd to 20th change nothing, measured). Measured drift on cpGIMP 1.44, 0.57,
+    // 0.27% at 0.025, 0.0125, 0.00625 m cells (first order); on the linear basis 1.76, 0.93,
+    // 0.78% (stalling: the cell-crossing error). Asserted: cpGIMP's drift falls by 1.6× per
+    // halving at least (first order less a margin) to below 0.5% — and the linear basis' last
+    // halving gains less than 1.5× (the contrast GIMP removes).
+    let drift = |gimp: Option<Domain>, h: f64| tip(h, gimp, None, 5) / tip(h, gimp, None, 1) - 1.0;
+    let hs = [0.025, 0.0125, 0.00625];
+    let gimp: Vec<f64> = hs.iter().map(|&h| drift(Some(Domain::Deforming), h)).collect();
+    let linear: Vec<f64> = hs[1..].iter().map(|&h| drift(None, h)).collect();
+    eprintln!("re-mapped drift: cpGIMP {gimp:?}, linear (last two) {linear:?}");
+    assert!(gimp.windows(2).all(|w| w[1] > 0.0 && w[0] / w[1] > 1.6), "{gimp:?}");
+    assert!(gimp[2] < 0.005, "{gimp:?}");
+    assert!(linear[0] / linear[1] < 1.5, "{linear:?}");
+}
+
+#[test]
+fn a_cantilever_damped_to_rest_sags_beyond_its_static_answer_less_on_gimp() {
+    // Released from rest and damped by Bossak at Δt = 0.1 s (ωΔt ≈ 0.9 for the first mode) for
+    // 30 s, 300 steps: the tip has stopped (30 s and 60 s agree to 5 digits, measured). The
+    // rest state is not the static one — an open error of issue #11: measured +18% on the
+    // linear basis at 0.025 m cells, +5.3% on cpGIMP (uGIMP +5.7%), and on cpGIMP +3.2% at
+    // 0.0125 and 0.00625 m (a plateau, not convergence); it depends on the path: +2.4% at
+    // Δt = 0.2 s, more with smaller steps; APIC (+5.4%) and PIC (+5.3%) do not change it, so
+    // the velocity transfer is not the cause. This guards the measured state: cpGIMP within 6%
+    // and less than half the linear basis' excess.
+    let h = 0.025;
+    let excess = |gimp: Option<Domain>| tip(h, gimp, Some(0.1), 300) / tip(h, gimp, None, 1) - 1.0;
+    let (gimp, linear) = (excess(Some(Domain::Deforming)), excess(None));
+    eprintln!("rest vs static: cpGIMP {gimp:+.3e}, linear {linear:+.3e}");
+    assert!(gimp > 0.0 && gimp < 0.06, "{gimp}");
+    assert!(linear > 2.0 * gimp, "{linear} vs {gimp}");
+}
