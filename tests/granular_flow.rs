@@ -150,3 +150,18 @@ fn the_3d_layer_flows_as_the_plane_strain_one() {
         assert!((p.0 - q.0).abs() < 1e-9 && (p.1 - q.1).abs() < 1e-6 * top, "2D {p:?} 3D {q:?}");
     }
 }
+
+#[test]
+fn the_incline_flows_the_same_on_the_gimp_basis() {
+    // The periodic layer on GIMP (supports wrapping around the periodic axis, points at sub-cell
+    // centres): at Δt = 1.25 ms the profile error is the step's (4.6 %), and the basis must not
+    // move it by more than the mesh error (0.2 points: halving the cells moves it that much).
+    // Measured: linear 4.62 %, uGIMP 4.64 %, cpGIMP 4.65 %.
+    let at = |basis: &str| profile_errors(&[format!("grid.basis={basis}"), "solver.dt=1.25e-3".into()], &[6.0])[0];
+    let linear = at("linear");
+    for basis in ["gimp", "cpgimp"] {
+        let e = at(basis);
+        eprintln!("incline at 6 s: {basis} {e:.4}, linear {linear:.4}");
+        assert!((e - linear).abs() < 0.002, "{basis}: {e} vs linear {linear}");
+    }
+}
