@@ -65,7 +65,8 @@ fn a_cantilever_damped_to_rest_sags_beyond_its_static_answer_less_on_gimp() {
     // linear basis at 0.025 m cells, +5.3% on cpGIMP (uGIMP +5.7%), and on cpGIMP +3.2% at
     // 0.0125 and 0.00625 m (a plateau, not convergence); it depends on the path: +2.4% at
     // Δt = 0.2 s, more with smaller steps; APIC (+5.4%) and PIC (+5.3%) do not change it, so
-    // the velocity transfer is not the cause. This guards the measured state: cpGIMP within 6%
+    // the velocity transfer is not the cause; 9 points per cell instead of 4 lower it (+1.9%
+    // cpGIMP, +6.8% linear at 0.0125 m). This guards the measured state: cpGIMP within 6%
     // and less than half the linear basis' excess.
     let h = 0.025;
     let excess = |gimp: Option<Domain>| tip(h, gimp, Some(0.1), 300) / tip(h, gimp, None, 1) - 1.0;
