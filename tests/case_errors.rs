@@ -296,10 +296,6 @@ fn gimp_basis_errors_name_key_and_value() {
     for (sets, parts) in [
         // The quick column's grid is triangles.
         (&["grid.basis=gimp"][..], &["grid.basis", "Gimp", "square or cube cells", "triangles"][..]),
-        (
-            &["grid.basis=cpgimp", "grid.element=quad", "bodies.0.points_per_cell=4", "solver.ppp=element"][..],
-            &["solver.ppp", "Element", "points"][..],
-        ),
         (&["grid.basis=bspline"][..], &["grid.basis", "bspline"][..]),
     ] {
         let e = bad(sets);

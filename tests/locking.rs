@@ -124,8 +124,8 @@ fn nearly_incompressible_free_column_locks_irreducible_elements_but_not_mixed() 
 
 #[test]
 fn nearly_incompressible_free_column_on_gimp_mixed_is_locking_free() {
-    // The same column on quads with the GIMP basis (9-node supports, PPP at the points): the
-    // mixed formulation stays locking-free — top displacement within 2%, pressures within 3%
+    // The same column on quads with the GIMP basis (9-node supports, PPP over each support's
+    // dual cell; measured mixed +3.8e-3 / +2.1e-3 and 1.9 / 1.3 %): the mixed formulation stays locking-free — top displacement within 2%, pressures within 3%
     // above the base zone, as on the linear elements — and converges; the irreducible GIMP
     // pressure is off by more than the pressure itself, as on Q4.
     let nu = 0.4999;

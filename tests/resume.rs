@@ -24,14 +24,19 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-/// The column in `formulation`, with the velocity transfer named after a '+' ("mixed+apic") and
-/// an adaptive step after an '@' ("irreducible@auto").
+/// The column in `formulation`, with the velocity transfer named after a '+' ("mixed+apic"),
+/// an adaptive step after an '@' ("irreducible@auto") and a basis after a '#' ("mixed#cpgimp",
+/// on quads with 4 points per cell).
 fn case(formulation: &str) -> Case {
+    let (formulation, basis) = formulation.split_once('#').unwrap_or((formulation, ""));
     let (formulation, dt) = formulation.split_once('@').unwrap_or((formulation, ""));
     let (formulation, transfer) = formulation.split_once('+').unwrap_or((formulation, "flip"));
     let mut set = vec![format!("solver.formulation={formulation}"), format!("solver.transfer=\"{transfer}\"")];
     if dt == "auto" {
         set.push("solver.dt=\"auto\"".into());
+    }
+    if !basis.is_empty() {
+        set.extend([format!("grid.basis={basis}"), "grid.element=quad".into(), "bodies.0.points_per_cell=4".into()]);
     }
     Case::from_str(CASE, Path::new("column.toml"), &set).unwrap()
 }
@@ -151,6 +156,12 @@ fn a_mixed_run_stopped_three_times_is_the_same_run() {
 fn an_affine_transfer_run_stopped_three_times_is_the_same_run() {
     // The points' affine fields are part of the state: without them the resumed run differs.
     resume_matrix("irreducible+apic");
+}
+
+#[test]
+fn a_gimp_run_stopped_three_times_is_the_same_run() {
+    // The GIMP supports are rebuilt from the case; the points' domains from their state.
+    resume_matrix("mixed#cpgimp");
 }
 
 #[test]

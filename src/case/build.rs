@@ -15,7 +15,7 @@ use crate::output::vtu::{ParticleField, SnapshotFormat};
 use crate::particles::generate::{BodyShape, Seed, seed_points};
 use crate::particles::{InitialVelocity, Particles};
 use crate::simulation::StepControl;
-use crate::step::{PppIntegration, StepSettings, TimeScheme, Transfer};
+use crate::step::{StepSettings, TimeScheme, Transfer};
 
 /// Time control of a run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -287,13 +287,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     };
     if let Some(domain) = domain {
         mesh.use_gimp(domain).map_err(|m| c.err("grid.basis", g.basis, m))?;
-        let ppp = s.solver.ppp;
-        c.require(
-            ppp != Some(PppIntegration::Element),
-            "solver.ppp",
-            PppIntegration::Element,
-            "needs element areas, which the GIMP basis has not: its points integrate the PPP term (use \"points\")",
-        )?;
     }
 
     // Materials.
@@ -627,7 +620,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         rel_tol: sv.rel_tol,
         abs_tol: sv.abs_tol,
         stabilization: sv.stabilization,
-        ppp: sv.ppp.unwrap_or(if domain.is_some() { PppIntegration::Points } else { StepSettings::default().ppp }),
+        ppp: sv.ppp,
         linear_solver: sv.linear_solver,
         reuse_tangent: sv.newton == NewtonName::Adaptive,
         transfer: sv.transfer,

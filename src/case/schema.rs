@@ -519,8 +519,8 @@ pub struct SolverSpec {
     #[serde(default = "default_stabilization")]
     pub stabilization: f64,
     /// Where the PPP term is integrated: "element" (area) or "points".
-    #[serde(default)]
-    pub ppp: Option<PppIntegration>,
+    #[serde(default = "default_ppp")]
+    pub ppp: PppIntegration,
     /// Velocity transfer: "flip" (incremental) or "apic" (affine).
     #[serde(default)]
     pub transfer: Transfer,
@@ -598,6 +598,10 @@ fn default_abs_tol() -> f64 {
 fn default_cuts() -> usize {
     5
 }
+fn default_ppp() -> PppIntegration {
+    StepSettings::default().ppp
+}
+
 fn default_linear() -> LinearSolverKind {
     StepSettings::default().linear_solver
 }

@@ -256,6 +256,59 @@ impl<const D: usize> Gimp<D> {
             .product()
     }
 
+    /// S_ab = ∫ (S_a − S̄_a)(S_b − S̄_b) dV, S̄_a = ∫ S_a dV / V, over the region whose points
+    /// support s holds (its dual cell: half a cell either side of its middle node, out to the
+    /// wall on a boundary stencil), with the weights of a point of half-widths `half` at every
+    /// place: the PPP projection of the mixed formulation over the support's own volume, which
+    /// ties the pressure of a node the points barely reach to its neighbours'
+    /// ([`crate::formulation::mixed`]). Two Gauss points per half cell and axis (the weights are
+    /// piecewise quadratic, so this integrates them nearly exactly; the projection kills
+    /// constants for any rule).
+    pub fn centred_mass(&self, s: usize, half: &[f64; D]) -> [[f64; MAX_NODES]; MAX_NODES] {
+        let start = self.start(s);
+        let g = 0.5 / 3f64.sqrt();
+        // Per axis: the region [lo, hi] in local cell units, split into half cells.
+        let mut points: [Vec<(f64, f64)>; D] = std::array::from_fn(|_| Vec::new());
+        for k in 0..D {
+            let last = !self.periodic[k] && start[k] + 2 == self.grid.cells[k];
+            let lo = if !self.periodic[k] && start[k] == 0 { 0.0 } else { 0.5 };
+            let hi = if last { 2.0 } else { 1.5 };
+            let halves = ((hi - lo) / 0.5f64).round() as usize;
+            for m in 0..halves {
+                let mid = lo + 0.5 * m as f64 + 0.25;
+                for sign in [-1.0, 1.0] {
+                    points[k].push((mid + sign * 0.5 * g, 0.25 * self.grid.cell[k]));
+                }
+            }
+        }
+        let nn = Self::nodes_per_support();
+        let counts: [usize; D] = std::array::from_fn(|k| points[k].len());
+        let total: usize = counts.iter().product();
+        let mut m = [[0.0; MAX_NODES]; MAX_NODES];
+        let mut mean = [0.0; MAX_NODES];
+        let mut volume = 0.0;
+        for q in 0..total {
+            let idx = unflatten(q, &counts);
+            let xi: [f64; D] = std::array::from_fn(|k| points[k][idx[k]].0);
+            let w: f64 = (0..D).map(|k| points[k][idx[k]].1).product();
+            let n = self.values(s, &xi, half);
+            volume += w;
+            for a in 0..nn {
+                mean[a] += w * n[a];
+                for b in 0..nn {
+                    m[a][b] += w * n[a] * n[b];
+                }
+            }
+        }
+        // ∫ (N_a − N̄_a)(N_b − N̄_b) = ∫ N_a N_b − V N̄_a N̄_b.
+        for a in 0..nn {
+            for b in 0..nn {
+                m[a][b] -= mean[a] * mean[b] / volume;
+            }
+        }
+        m
+    }
+
     /// Which of the three stencil nodes along axis k, for a stencil starting at `start`, is the
     /// grid's first or last node (none along a periodic axis).
     fn ends(&self, k: usize, start: usize) -> [End; WIDTH] {
@@ -391,6 +444,24 @@ mod tests {
         let a = gimp.support(s as usize).iter().position(|&n| n == g.node_at([2, 2])).unwrap();
         let t = 0.1 / 0.5;
         assert!((sh.n[a] - (0.75 - t * t) * 0.75).abs() < 1e-14, "{}", sh.n[a]);
+    }
+
+    /// The support's projection matrix kills constants, is symmetric and positive on its
+    /// diagonal, for interior and wall stencils alike.
+    #[test]
+    fn the_support_projection_kills_constants() {
+        let g = grid2();
+        let gimp = Gimp::new(g, [false; 2]).unwrap();
+        for s in 0..gimp.n_supports() {
+            let m = gimp.centred_mass(s, &[0.125, 0.0625]);
+            for a in 0..9 {
+                assert!(m[a].iter().take(9).sum::<f64>().abs() < 1e-15, "support {s} row {a}");
+                for b in 0..9 {
+                    assert!((m[a][b] - m[b][a]).abs() < 1e-16);
+                }
+            }
+            assert!((0..9).map(|a| m[a][a]).sum::<f64>() > 0.0);
+        }
     }
 
     /// Along a periodic axis the stencil wraps: a point next to the seam reaches the nodes on

@@ -285,6 +285,12 @@ impl<const D: usize> Mesh<D> {
         }
     }
 
+    /// The PPP projection matrix of GIMP support s for points of half-widths `half` (see
+    /// [`Gimp::centred_mass`]); None under the linear basis (its elements have their own).
+    pub fn support_centred_mass(&self, s: usize, half: &[f64; D]) -> Option<[[f64; MAX_NODES]; MAX_NODES]> {
+        self.gimp.as_ref().map(|(g, _)| g.centred_mass(s, half))
+    }
+
     /// The support holding x and x's local coordinates there; None outside the mesh.
     #[inline]
     pub fn find_support(&self, x: [f64; D]) -> Option<(u32, [f64; D])> {

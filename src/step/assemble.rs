@@ -272,17 +272,29 @@ fn element<const D: usize>(
             let g = inp.materials[ps.material[p] as usize].law.shear_modulus();
             mixed::ProjectionPoint { n: loc.values(inp.mesh, p), weight: ps.volume0[p], alpha: inp.stabilization / g }
         });
-        // A GIMP support has no element area of its own: its points integrate the term.
-        match if inp.mesh.gimp_domain().is_some() { PppIntegration::Points } else { inp.ppp } {
+        match inp.ppp {
             PppIntegration::Points => mixed::add_stabilization(&mut local, D + 1, nn, proj, &pi_e, tangent),
             PppIntegration::Element => {
                 // α of the element: the volume-weighted mean of its points' stabilization / G.
                 let (aw, w) = proj.fold((0.0, 0.0), |(aw, w), q| (aw + q.alpha * q.weight, w + q.weight));
-                let c = inp.mesh.corners(e);
-                let s = match inp.mesh.kind.family() {
-                    Family::Simplex => <Simplex as ReferenceElement<D>>::centred_mass(&c[..nn]),
-                    Family::Cube => <Cube as ReferenceElement<D>>::centred_mass(&c[..nn]),
+                // A GIMP support's region, with its points' mean domain; an element's own area.
+                let half = if loc.half.is_empty() {
+                    [0.0; D]
+                } else {
+                    let mut h = [0.0; D];
+                    for &p in pts {
+                        let hp = loc.half(p as usize);
+                        (0..D).for_each(|k| h[k] += hp[k] / pts.len() as f64);
+                    }
+                    h
                 };
+                let s = inp.mesh.support_centred_mass(e, &half).unwrap_or_else(|| {
+                    let c = inp.mesh.corners(e);
+                    match inp.mesh.kind.family() {
+                        Family::Simplex => <Simplex as ReferenceElement<D>>::centred_mass(&c[..nn]),
+                        Family::Cube => <Cube as ReferenceElement<D>>::centred_mass(&c[..nn]),
+                    }
+                });
                 mixed::add_projection(&mut local, D + 1, nn, &s, aw / w, &pi_e, tangent);
             }
         }

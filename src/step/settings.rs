@@ -28,8 +28,7 @@ pub enum TimeScheme {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PppIntegration {
-    /// Over each element's area (default; under the GIMP basis, whose supports have no area of
-    /// their own, the points' rule is used).
+    /// Over each element's area (default; a GIMP support's over its dual cell).
     Element,
     /// With the element's material points as quadrature points.
     Points,
