@@ -198,3 +198,27 @@ fn gimp_static_settlement_is_second_order_in_2d_and_3d() {
         assert!(order > 1.7 && errors[1] < 0.01, "{dim}D: {errors:?}");
     }
 }
+
+#[test]
+#[ignore = "study, about a minute: the re-mapping table of docs/verification.md"]
+fn remapping_study() {
+    // cargo test --release --test column_self_weight remapping_study -- --ignored --nocapture
+    let q = ElementKind::Quad4;
+    let mut cp = Vec::new();
+    for n in [8, 16, 32, 64, 128] {
+        let one = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 1, 1.0).0;
+        let u5 = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 5, 1.0).0;
+        let c5 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 5, 1.0).0;
+        let c10 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 10, 1.0).0;
+        let linear = if n <= 64 {
+            let (l1, l5) =
+                (settle::<2>(n, q, 4, TimeScheme::QuasiStatic, 1, 1.0).0, settle::<2>(n, q, 4, TimeScheme::QuasiStatic, 5, 1.0).0);
+            format!("linear 1 step {l1:.2e}, 5 steps {l5:.2e}; ")
+        } else {
+            String::new()
+        };
+        eprintln!("n = {n:3}: {linear}GIMP 1 step {one:.2e}; uGIMP 5 steps {u5:.2e}; cpGIMP 5 steps {c5:.2e} (10 steps {c10:.2e})");
+        cp.push(c5);
+    }
+    assert!(cp[4] < cp[2] / 4.0, "{cp:?}");
+}

@@ -11,12 +11,17 @@ use common::*;
 use talus::grid::{Diagonal, Domain, ElementKind};
 use talus::model::{Model, SideCondition};
 use talus::particles::Particles;
-use talus::step::{StepSettings, Stepper, TimeScheme};
+use talus::step::{StepSettings, Stepper, TimeScheme, Transfer};
 
 /// The mean vertical displacement of the tip points (those at the largest x) after `steps`
 /// steps: quasi-static steps of the whole load (each from where the last left the points), or
 /// Bossak (α_m = −0.3) steps of Δt = `dt` from rest.
 fn tip(h: f64, gimp: Option<Domain>, dynamic: Option<f64>, steps: usize) -> f64 {
+    tip_with(h, gimp, dynamic, steps, 4, Transfer::Flip, 0.0)
+}
+
+/// [`tip`] with `ppc` points per cell and the velocity transfer and PIC share given.
+fn tip_with(h: f64, gimp: Option<Domain>, dynamic: Option<f64>, steps: usize, ppc: usize, transfer: Transfer, pic_fraction: f64) -> f64 {
     let mut mesh = grid([0.0, -0.6], [1.2, 0.2], h, ElementKind::Quad4, Diagonal::Right);
     if let Some(d) = gimp {
         mesh.use_gimp(d).unwrap();
@@ -24,14 +29,17 @@ fn tip(h: f64, gimp: Option<Domain>, dynamic: Option<f64>, steps: usize) -> f64 
     let mut model = Model::new(mesh, vec![neo_hookean(1000.0, 10e6, 0.3)], [0.0, -9.81]);
     model.constrain("left", SideCondition::Fixed).unwrap();
     let mut p = Particles::default();
-    fill_box(&model, &mut p, [0.0, 0.0], [1.0, 0.1], h, 4, [0.0, 0.0]);
+    fill_box(&model, &mut p, [0.0, 0.0], [1.0, 0.1], h, ppc, [0.0, 0.0]);
+    if transfer == Transfer::Apic {
+        p.affine = vec![Default::default(); p.len()];
+    }
     let xmax = p.x.iter().map(|x| x[0]).fold(0.0, f64::max);
     let tips: Vec<usize> = (0..p.len()).filter(|&i| (p.x[i][0] - xmax).abs() < 1e-9).collect();
     let (scheme, dt) = match dynamic {
         Some(dt) => (TimeScheme::Bossak { alpha_m: -0.3 }, dt),
         None => (TimeScheme::QuasiStatic, 1.0),
     };
-    let mut st = Stepper::new(StepSettings { scheme, rel_tol: 1e-8, max_iterations: 60, ..Default::default() });
+    let mut st = Stepper::new(StepSettings { scheme, rel_tol: 1e-8, max_iterations: 60, transfer, pic_fraction, ..Default::default() });
     for k in 0..steps {
         st.step(&model, &mut p, k as f64 * dt, dt).unwrap_or_else(|e| panic!("{gimp:?} h = {h}, step {k}: {e}"));
     }
@@ -74,4 +82,44 @@ fn a_cantilever_damped_to_rest_sags_beyond_its_static_answer_less_on_gimp() {
     eprintln!("rest vs static: cpGIMP {gimp:+.3e}, linear {linear:+.3e}");
     assert!(gimp > 0.0 && gimp < 0.06, "{gimp}");
     assert!(linear > 2.0 * gimp, "{linear} vs {gimp}");
+}
+
+#[test]
+#[ignore = "study, about 3 minutes: the settling table of docs/verification.md"]
+fn settling_study() {
+    // cargo test --release --test settling settling_study -- --ignored --nocapture
+    let cp = Some(Domain::Deforming);
+    let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+    let mut excess = Vec::new();
+    for h in [0.025, 0.0125, 0.00625] {
+        let (s_lin, s_cp) = (tip(h, None, None, 1), tip(h, cp, None, 1));
+        let (r_lin, r_cp) = (tip(h, None, None, 5), tip(h, cp, None, 5));
+        let d_cp = tip(h, cp, Some(0.1), 300);
+        eprintln!(
+            "h = {h}: static linear {s_lin:.5}, cpGIMP {s_cp:.5}; 5 re-mapped {:+.2} / {:+.2} %; Bossak Δt 0.1 s to rest, cpGIMP {:+.2} %",
+            pct(r_lin, s_lin),
+            pct(r_cp, s_cp),
+            pct(d_cp, s_cp)
+        );
+        excess.push((pct(d_cp, s_cp), pct(r_cp, s_cp)));
+    }
+    let h = 0.025;
+    let s_cp = tip(h, cp, None, 1);
+    let at = |dt: f64| pct(tip(h, cp, Some(dt), (30.0 / dt) as usize), s_cp);
+    let (slow, fast) = (at(0.2), at(0.05));
+    let linear = pct(tip(h, None, Some(0.1), 300), tip(h, None, None, 1));
+    let ugimp = pct(tip(h, Some(Domain::Undeformed), Some(0.1), 300), tip(h, Some(Domain::Undeformed), None, 1));
+    let apic = pct(tip_with(h, cp, Some(0.1), 300, 4, Transfer::Apic, 0.0), s_cp);
+    let pic = pct(tip_with(h, cp, Some(0.1), 300, 4, Transfer::Flip, 1.0), s_cp);
+    eprintln!(
+        "h = {h}, to rest: Δt 0.2 s {slow:+.2} %, 0.05 s {fast:+.2} %; linear {linear:+.2} %, uGIMP {ugimp:+.2} %, APIC {apic:+.2} %, PIC {pic:+.2} %"
+    );
+    let h = 0.0125;
+    let nine =
+        |g: Option<Domain>| pct(tip_with(h, g, Some(0.1), 300, 9, Transfer::Flip, 0.0), tip_with(h, g, None, 1, 9, Transfer::Flip, 0.0));
+    eprintln!("h = {h}, 9 points per cell, to rest: cpGIMP {:+.2} %, linear {:+.2} %", nine(cp), nine(None));
+    // What the table shows: the rest state sags beyond the re-mapped static one at every h,
+    // and the more so the more steps the motion takes.
+    assert!(excess.iter().all(|&(d, r)| d > r && r > 0.0), "{excess:?}");
+    assert!(slow < excess[0].0 && excess[0].0 < fast, "{slow} {excess:?} {fast}");
 }
