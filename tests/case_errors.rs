@@ -313,3 +313,45 @@ fn gimp_basis_errors_name_key_and_value() {
         assert!((lowest - 0.0025).abs() < 1e-12, "{basis}: {lowest}");
     }
 }
+
+#[test]
+fn gimp_seeds_cylinders_and_polygons_on_the_sub_cell_lattice() {
+    // Under GIMP a cylinder or polygon body is seeded at the grid's sub-cell centres inside it,
+    // so that the points' boxes tile it (to a staircase): every point sits at a sub-cell centre
+    // and the mass is the shape's within the staircase error, O(h / size) — bounded here by the
+    // boundary's cells over the body's, 2 h / r for the quarter cylinder (r = 10 h).
+    let case = Case::load(Path::new("cases/column_collapse_3d_quick.toml"), &["grid.basis=cpgimp".to_string()]).unwrap();
+    let built = build::<3>(&case).unwrap();
+    let exact = 2200.0 * std::f64::consts::PI * 0.1 * 0.1 * 0.1 / 4.0;
+    let mass = built.particles.total_mass();
+    eprintln!("quarter cylinder on GIMP: {} points, mass {mass:.5} kg against {exact:.5}", built.particles.len());
+    assert!((mass / exact - 1.0).abs() < 2.0 * 0.01 / 0.1, "{mass} vs {exact}");
+    // 8 points per 0.01 m cell: sub-cell centres at odd multiples of 0.0025 m.
+    let on_lattice = |x: f64| ((x / 0.0025).round() as i64 % 2 != 0) && ((x / 0.0025) - (x / 0.0025).round()).abs() < 1e-9;
+    assert!(built.particles.x.iter().all(|x| x.iter().all(|&c| on_lattice(c))));
+    // A triangle in 2D, 4 points per quad cell.
+    let text = r#"
+[grid]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+cell_size = 0.05
+element = "quad"
+basis = "gimp"
+[materials.m]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+[[bodies]]
+shape = "polygon"
+material = "m"
+vertices = [[0.1, 0.1], [0.9, 0.1], [0.1, 0.9]]
+[solver]
+dt = 1e-3
+end_time = 1e-3
+"#;
+    let built = build::<2>(&Case::from_str(text, Path::new("triangle.toml"), &[]).unwrap()).unwrap();
+    let (mass, exact) = (built.particles.total_mass(), 1000.0 * 0.5 * 0.8 * 0.8);
+    eprintln!("triangle on GIMP: {} points, mass {mass:.3} kg against {exact:.3}", built.particles.len());
+    assert!((mass / exact - 1.0).abs() < 2.0 * 0.05 / 0.8, "{mass} vs {exact}");
+}

@@ -526,12 +526,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             fits(&key("points_per_cell"), &ppc, points_bound)?;
             m.seeds(*ppc).map_err(|e| c.err(key("points_per_cell"), ppc, e))?
         } else {
+            // Under GIMP every body is seeded on the grid's lattice of sub-cells (below).
+            let lattice = domain.is_some() && matches!(shape, BodyShape::Polygon { .. } | BodyShape::Cylinder { .. });
             let allowed: &[usize] = match shape {
+                _ if lattice => kind.point_counts(),
                 BodyShape::Polygon { .. } => &TRIANGLE_COUNTS,
                 BodyShape::Cylinder { .. } => &HEX_COUNTS,
                 _ => kind.point_counts(),
             };
             let ppc = ppc.unwrap_or(match shape {
+                _ if lattice => kind.default_points(),
                 BodyShape::Polygon { .. } => ElementKind::Tri3.default_points(),
                 BodyShape::Cylinder { .. } => ElementKind::Hex8.default_points(),
                 _ => kind.default_points(),
@@ -544,7 +548,21 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             fits(&key("points_per_cell"), &ppc, points_bound)?;
             // Under GIMP a box's points sit at its sub-cells' centres, where their domains tile it.
             let placement = if domain.is_some() { Placement::Uniform } else { Placement::Gauss };
-            let seeds = seed_points(&shape, g.cell_size, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?;
+            let seeds = if lattice {
+                // The centres of the grid's sub-cells that lie in the shape: boxes that tile it
+                // to a staircase (the volume is the shape's to O(h)), not the shape's own rule.
+                let h = g.cell_size;
+                let cover = BodyShape::Box {
+                    min: std::array::from_fn(|k| gmin[k] + ((lo[k] - gmin[k]) / h).floor() * h),
+                    max: std::array::from_fn(|k| gmin[k] + ((hi[k] - gmin[k]) / h).ceil() * h),
+                };
+                let all = seed_points(&cover, h, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?;
+                let inside: Vec<Seed<D>> = all.into_iter().filter(|s| shape.contains(&s.x)).collect();
+                c.require(!inside.is_empty(), &key("shape"), &shape, "holds no sub-cell centre of the grid (GIMP seeds bodies on them)")?;
+                inside
+            } else {
+                seed_points(&shape, g.cell_size, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?
+            };
             seeds.into_iter().map(|s| (s, 0)).collect()
         };
         c.require(particles.len() + seeds.len() <= u32::MAX as usize / 2, &key("points_per_cell"), ppc, "too many material points")?;
