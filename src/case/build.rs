@@ -526,7 +526,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             fits(&key("points_per_cell"), &ppc, points_bound)?;
             m.seeds(*ppc).map_err(|e| c.err(key("points_per_cell"), ppc, e))?
         } else {
-            // Under GIMP every body is seeded on the grid's lattice of sub-cells (below).
+            // Under GIMP polygons and cylinders are seeded on the grid's lattice of sub-cells (below).
             let lattice = domain.is_some() && matches!(shape, BodyShape::Polygon { .. } | BodyShape::Cylinder { .. });
             let allowed: &[usize] = match shape {
                 _ if lattice => kind.point_counts(),
