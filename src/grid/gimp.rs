@@ -220,15 +220,7 @@ impl<const D: usize> Gimp<D> {
     /// Weights and spatial gradients of support s at local coordinates ξ, for a domain of
     /// half-widths `half` (m; capped at [`MAX_HALF_WIDTH`] cells).
     pub fn shape(&self, s: usize, xi: &[f64; D], half: &[f64; D]) -> Shape<D> {
-        let start = self.start(s);
-        let mut w = [[0.0; WIDTH]; D];
-        let mut dw = [[0.0; WIDTH]; D];
-        for k in 0..D {
-            let l = (half[k] / self.grid.cell[k]).min(MAX_HALF_WIDTH);
-            let (v, d) = weights_1d(xi[k], l, &self.ends(k, start[k]));
-            w[k] = v;
-            dw[k] = d.map(|x| x / self.grid.cell[k]);
-        }
+        let (w, dw) = self.axis_weights(s, xi, half);
         let mut out = Shape::default();
         for a in 0..Self::nodes_per_support() {
             let m = unflatten(a, &[WIDTH; D]);
@@ -242,18 +234,36 @@ impl<const D: usize> Gimp<D> {
 
     /// The weights alone (the same numbers as [`Self::shape`]'s).
     pub fn values(&self, s: usize, xi: &[f64; D], half: &[f64; D]) -> [f64; MAX_NODES] {
-        self.shape(s, xi, half).n
+        let (w, _) = self.axis_weights(s, xi, half);
+        let mut n = [0.0; MAX_NODES];
+        for (a, na) in n.iter_mut().enumerate().take(Self::nodes_per_support()) {
+            let m = unflatten(a, &[WIDTH; D]);
+            *na = (0..D).map(|k| w[k][m[k]]).product();
+        }
+        n
     }
 
     /// The weight of local node a alone (the same number as [`Self::shape`]'s entry a).
     pub fn value(&self, s: usize, a: usize, xi: &[f64; D], half: &[f64; D]) -> f64 {
-        let (start, m) = (self.start(s), unflatten(a, &[WIDTH; D]));
-        (0..D)
-            .map(|k| {
-                let l = (half[k] / self.grid.cell[k]).min(MAX_HALF_WIDTH);
-                weights_1d(xi[k], l, &self.ends(k, start[k])).0[m[k]]
-            })
-            .product()
+        let (w, _) = self.axis_weights(s, xi, half);
+        let m = unflatten(a, &[WIDTH; D]);
+        (0..D).map(|k| w[k][m[k]]).product()
+    }
+
+    /// Along each axis, the three 1D weights of support s at ξ and their derivatives (per
+    /// metre), for half-widths `half` (m, capped at [`MAX_HALF_WIDTH`] cells).
+    #[inline]
+    fn axis_weights(&self, s: usize, xi: &[f64; D], half: &[f64; D]) -> ([[f64; WIDTH]; D], [[f64; WIDTH]; D]) {
+        let start = self.start(s);
+        let mut w = [[0.0; WIDTH]; D];
+        let mut dw = [[0.0; WIDTH]; D];
+        for k in 0..D {
+            let l = (half[k] / self.grid.cell[k]).min(MAX_HALF_WIDTH);
+            let (v, d) = weights_1d(xi[k], l, &self.ends(k, start[k]));
+            w[k] = v;
+            dw[k] = d.map(|x| x / self.grid.cell[k]);
+        }
+        (w, dw)
     }
 
     /// S_ab = ∫ (S_a − S̄_a)(S_b − S̄_b) dV, S̄_a = ∫ S_a dV / V, over the region whose points
@@ -267,8 +277,10 @@ impl<const D: usize> Gimp<D> {
     pub fn centred_mass(&self, s: usize, half: &[f64; D]) -> [[f64; MAX_NODES]; MAX_NODES] {
         let start = self.start(s);
         let g = 0.5 / 3f64.sqrt();
-        // Per axis: the region [lo, hi] in local cell units, split into half cells.
-        let mut points: [Vec<(f64, f64)>; D] = std::array::from_fn(|_| Vec::new());
+        // Per axis: the region [lo, hi] in local cell units, at most 2 cells (a grid of two
+        // cells), split into half cells of two Gauss points each.
+        let mut points = [[(0.0, 0.0); 8]; D];
+        let mut counts = [0usize; D];
         for k in 0..D {
             let last = !self.periodic[k] && start[k] + 2 == self.grid.cells[k];
             let lo = if !self.periodic[k] && start[k] == 0 { 0.0 } else { 0.5 };
@@ -277,12 +289,12 @@ impl<const D: usize> Gimp<D> {
             for m in 0..halves {
                 let mid = lo + 0.5 * m as f64 + 0.25;
                 for sign in [-1.0, 1.0] {
-                    points[k].push((mid + sign * 0.5 * g, 0.25 * self.grid.cell[k]));
+                    points[k][counts[k]] = (mid + sign * 0.5 * g, 0.25 * self.grid.cell[k]);
+                    counts[k] += 1;
                 }
             }
         }
         let nn = Self::nodes_per_support();
-        let counts: [usize; D] = std::array::from_fn(|k| points[k].len());
         let total: usize = counts.iter().product();
         let mut m = [[0.0; MAX_NODES]; MAX_NODES];
         let mut mean = [0.0; MAX_NODES];
@@ -391,7 +403,7 @@ mod tests {
     }
 
     /// The gradient is the derivative of the weights (central differences), inside, across a
-    /// cell face, near a wall (clipped domain) — and it is continuous across the face.
+    /// cell face, near a wall (a domain reaching past it) — and it is continuous across the face.
     #[test]
     fn gradients_are_derivatives_and_continuous_across_cell_faces() {
         let g = grid2();

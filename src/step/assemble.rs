@@ -278,16 +278,11 @@ fn element<const D: usize>(
                 // α of the element: the volume-weighted mean of its points' stabilization / G.
                 let (aw, w) = proj.fold((0.0, 0.0), |(aw, w), q| (aw + q.alpha * q.weight, w + q.weight));
                 // A GIMP support's region, with its points' mean domain; an element's own area.
-                let half = if loc.half.is_empty() {
-                    [0.0; D]
-                } else {
-                    let mut h = [0.0; D];
-                    for &p in pts {
-                        let hp = loc.half(p as usize);
-                        (0..D).for_each(|k| h[k] += hp[k] / pts.len() as f64);
-                    }
-                    h
-                };
+                let mut half = [0.0; D];
+                for &p in pts {
+                    let hp = loc.half(p as usize);
+                    (0..D).for_each(|k| half[k] += hp[k] / pts.len() as f64);
+                }
                 let s = inp.mesh.support_centred_mass(e, &half).unwrap_or_else(|| {
                     let c = inp.mesh.corners(e);
                     match inp.mesh.kind.family() {
