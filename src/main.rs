@@ -426,17 +426,31 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
             if D == 2 { "N/m" } else { "N" }
         );
     }
-    for (l, spec) in b.model.surface_loads.iter().zip(&case.spec.loads.surface) {
-        let total: Vec<String> = (0..D).map(|c| format!("{:.4e}", l.forces.iter().map(|(_, f)| f[c]).sum::<f64>())).collect();
-        let ramp = if l.factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", l.factor) };
-        let unit = if D == 2 { "N/m" } else { "N" };
-        println!(
-            "  surface    {} face of {}, carried by {} points, resultant ({}) {unit}{ramp}",
-            spec.side,
-            spec.body,
-            l.forces.len(),
-            total.join(", ")
-        );
+    let (mut dead, mut follow) = (b.model.surface_loads.iter(), b.model.pressures.iter());
+    let unit = if D == 2 { "N/m" } else { "N" };
+    for spec in &case.spec.loads.surface {
+        let part = match (&spec.side, &spec.min, &spec.max) {
+            (Some(side), _, _) => format!("{side} face of {}", spec.body),
+            (None, None, None) => format!("boundary of {}", spec.body),
+            _ => format!(
+                "boundary of {} within {:?} … {:?}",
+                spec.body,
+                spec.min.as_deref().unwrap_or(&[]),
+                spec.max.as_deref().unwrap_or(&[])
+            ),
+        };
+        let (points, what, factor) = if spec.pressure.is_some() {
+            let Some(l) = follow.next() else { break };
+            let p = l.pressure;
+            let area: f64 = l.areas.iter().map(|(_, a)| a.iter().map(|v| v * v).sum::<f64>().sqrt()).sum();
+            (l.areas.len(), format!("pressure {p:.4e} Pa (follower) on {area:.4e} {}", if D == 2 { "m²/m" } else { "m²" }), &l.factor)
+        } else {
+            let Some(l) = dead.next() else { break };
+            let total: Vec<String> = (0..D).map(|c| format!("{:.4e}", l.forces.iter().map(|(_, f)| f[c]).sum::<f64>())).collect();
+            (l.forces.len(), format!("resultant ({}) {unit}", total.join(", ")), &l.factor)
+        };
+        let ramp = if factor.is_constant() { String::new() } else { format!(" × λ(t) = {factor:?}") };
+        println!("  surface    {part}, carried by {points} points, {what}{ramp}");
     }
     for r in &b.model.rigid {
         let contact = match r.follows.iter().filter(|&&f| f).count() {

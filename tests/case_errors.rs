@@ -386,3 +386,30 @@ fn side_wall_errors_name_key_and_value() {
     let built = build::<2>(&Case::load(Path::new("cases/column_collapse_quick.toml"), &sets).unwrap()).unwrap();
     assert_eq!(built.model.side_walls, Some(talus::model::SideWalls { width: 0.1, mu: 0.3 }));
 }
+
+#[test]
+fn surface_load_errors_name_key_and_value() {
+    let text = std::fs::read_to_string("cases/column_collapse_quick.toml").unwrap();
+    let with = |load: &str| -> Result<talus::case::Built<2>, String> {
+        let t = format!("{text}\n[[loads.surface]]\nbody = \"column\"\n{load}\n");
+        build::<2>(&Case::from_str(&t, Path::new("loaded.toml"), &[]).unwrap()).map_err(|e| e.to_string())
+    };
+    for (load, parts) in [
+        ("side = \"top\"", &["loaded.toml", "loads.surface[0].traction", "traction", "pressure"][..]),
+        ("side = \"top\"\ntraction = [0.0, -1.0]\npressure = 1.0", &["loads.surface[0].traction", "not both"]),
+        ("side = \"up\"\npressure = 1.0", &["loads.surface[0].side", "\"up\"", "one of"]),
+        ("min = [5.0, 5.0]\npressure = 1.0", &["loads.surface[0].min", "[5.0, 5.0]", "no part"]),
+        ("max = [1.0]\npressure = 1.0", &["loads.surface[0].max", "[1.0]", "2 components"]),
+        ("pressure = nan", &["loads.surface[0].pressure", "NaN"]),
+        ("side = \"top\"\ntraction = [1.0]", &["loads.surface[0].traction", "2 finite"]),
+    ] {
+        let Err(e) = with(load) else { panic!("accepted {load}") };
+        for part in parts {
+            assert!(e.contains(part), "'{part}' not in: {e}");
+        }
+    }
+    // A whole closed boundary under a pressure: its area vectors sum to zero.
+    let b = with("pressure = 1e3").unwrap();
+    let sum: Vec<f64> = (0..2).map(|k| b.model.pressures[0].areas.iter().map(|(_, a)| a[k]).sum()).collect();
+    assert!(sum.iter().all(|s| s.abs() < 1e-12), "Σ N dA = {sum:?}");
+}

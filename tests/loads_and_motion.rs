@@ -305,7 +305,7 @@ end_time = 1e-3
 fn a_traction_on_a_body_s_face_is_carried_by_its_points() {
     // A block 0.6 × 0.6 m whose top lies inside the grid (not on a grid side), on a smooth rigid
     // floor against a slip wall, pressed by 1 kPa on its top face. The load is shared by the
-    // points of the top row of the block's cells, so its resultant is exact (1e-12) and the floor
+    // points nearest the face (the top Gauss row), so its resultant is exact (1e-12) and the floor
     // must carry it (global equilibrium, to the 1e-10 Newton tolerance: 1e-8). Below the loaded
     // row each row of points carries the whole load: its mean σ_yy is −p. Not pointwise: the load
     // enters a quarter of a cell inside the face and the rows expand sideways unequally, a
@@ -360,8 +360,8 @@ rel_tol = 1e-10
     let load = &sim.model.surface_loads[0];
     let total: f64 = load.forces.iter().map(|(_, f)| f[1]).sum();
     assert!((total + 1e3 * 0.6).abs() < 1e-12 * 600.0, "resultant {total}");
-    // The layer is the top row of the block's cells: 6 cells × 4 points.
-    assert_eq!(load.forces.len(), 24);
+    // The points nearest the face: the top Gauss row of the block's 6 top cells, 2 each.
+    assert_eq!(load.forces.len(), 12);
     for (t, lambda) in [(0.5, 0.5), (1.0, 1.0)] {
         sim.advance_to(t, &mut ()).unwrap();
         let f = sim.stepper.body_forces()[0];
@@ -393,6 +393,10 @@ rel_tol = 1e-10
         "shape = \"rectangle\"\nmaterial = \"rubber\"\nmin = [0.0, 0.1]\nmax = [0.6, 0.7]",
         "shape = \"polygon\"\nmaterial = \"rubber\"\nvertices = [[0.0, 0.1], [0.6, 0.1], [0.6, 0.7], [0.0, 0.7]]",
     );
-    let e = error(poly);
-    assert!(e.contains("loads.surface[0].body") && e.contains("need a box body"), "{e}");
+    let e = error(poly.clone());
+    assert!(e.contains("loads.surface[0].side") && e.contains("names a box body's face"), "{e}");
+    // The polygon's top edge chosen by a window: the same exact resultant.
+    let sim = simulation::<2>(&poly.replace("side = \"top\"", "min = [-1.0, 0.69]"));
+    let total: f64 = sim.model.surface_loads[0].forces.iter().map(|(_, f)| f[1]).sum();
+    assert!((total + 1e3 * 0.6).abs() < 1e-12 * 600.0, "polygon: resultant {total}");
 }

@@ -139,16 +139,28 @@ pub struct LoadsSpec {
     pub surface: Vec<SurfaceLoadSpec>,
 }
 
-/// A uniform traction on a face of a box body, carried by the points of its outer layer.
+/// A uniform traction (dead) or pressure (following the deformation) on a body's boundary, or
+/// the part of it chosen by `side` (a box's face) or `min`/`max` (a window), carried by the
+/// points nearest it.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceLoadSpec {
     /// The body's name.
     pub body: String,
-    /// Its face: `left`, `right`, `bottom`, `top` (and `front`, `back` in 3D).
-    pub side: String,
-    /// Force per unit area (Pa), one component per axis.
-    pub traction: Vec<f64>,
+    /// A box body's face: `left`, `right`, `bottom`, `top` (and `front`, `back` in 3D).
+    #[serde(default)]
+    pub side: Option<String>,
+    /// Load only the boundary whose pieces' centres lie within [min, max] (m).
+    #[serde(default)]
+    pub min: Option<Vec<f64>>,
+    #[serde(default)]
+    pub max: Option<Vec<f64>>,
+    /// Force per unit reference area (Pa), one component per axis: a dead load.
+    #[serde(default)]
+    pub traction: Option<Vec<f64>>,
+    /// Pressure (Pa, positive pushing into the body) on the current, deformed boundary.
+    #[serde(default)]
+    pub pressure: Option<f64>,
     #[serde(default)]
     pub factor: TimeFunction,
 }

@@ -91,6 +91,45 @@ pub fn inverse<const D: usize>(m: &Matrix<D>) -> (f64, Matrix<D>) {
     (d, inv)
 }
 
+/// The cofactor matrix cof m = det(m) m⁻ᵀ (D = 2 or 3), defined for any m: by Nanson's formula
+/// it carries an area vector, n da = cof F · N dA.
+#[inline]
+pub fn cofactor<const D: usize>(m: &Matrix<D>) -> Matrix<D> {
+    let mut c = [[0.0; D]; D];
+    match D {
+        2 => {
+            c[0][0] = m[1][1];
+            c[0][1] = -m[1][0];
+            c[1][0] = -m[0][1];
+            c[1][1] = m[0][0];
+        }
+        3 => {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+                    let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+                    c[i][j] = m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
+                }
+            }
+        }
+        _ => unreachable!("dimension {D}"),
+    }
+    c
+}
+
+/// The derivative of the cofactor matrix at m along h, D cof(m)[h]: cof is linear in 2D (the
+/// derivative is cof h) and quadratic in 3D, where cof(m + h) = cof m + D cof(m)[h] + cof h.
+#[inline]
+pub fn cofactor_derivative<const D: usize>(m: &Matrix<D>, h: &Matrix<D>) -> Matrix<D> {
+    let ch = cofactor(h);
+    if D == 2 {
+        return ch;
+    }
+    let mh: Matrix<D> = std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] + h[i][j]));
+    let (c1, c0) = (cofactor(&mh), cofactor(m));
+    std::array::from_fn(|i| std::array::from_fn(|j| c1[i][j] - c0[i][j] - ch[i][j]))
+}
+
 /// Solve m x = r (Cramer's rule in 2D, the adjugate in 3D); returns det m with x.
 #[inline]
 pub fn solve<const D: usize>(m: &Matrix<D>, r: &Vector<D>) -> (f64, Vector<D>) {
@@ -133,6 +172,32 @@ pub const AXES: [&str; 3] = ["x", "y", "z"];
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cofactor_is_det_times_the_inverse_transpose_and_its_derivative_matches_differences() {
+        fn check<const D: usize>(m: Matrix<D>, h: Matrix<D>) {
+            let (d, inv) = inverse(&m);
+            let c = cofactor(&m);
+            for i in 0..D {
+                for j in 0..D {
+                    assert!((c[i][j] - d * inv[j][i]).abs() < 1e-14, "cof[{i}][{j}]");
+                }
+            }
+            // Central differences are exact for a quadratic up to rounding (ε ~ 1e-6: error 1e-10).
+            let eps = 1e-6;
+            let at = |s: f64| -> Matrix<D> { cofactor(&std::array::from_fn(|i| std::array::from_fn(|j| m[i][j] + s * h[i][j]))) };
+            let (p, q) = (at(eps), at(-eps));
+            let dc = cofactor_derivative(&m, &h);
+            for i in 0..D {
+                for j in 0..D {
+                    let fd = (p[i][j] - q[i][j]) / (2.0 * eps);
+                    assert!((dc[i][j] - fd).abs() < 1e-8, "D cof[{i}][{j}] {} vs {fd}", dc[i][j]);
+                }
+            }
+        }
+        check::<2>([[1.3, 0.2], [-0.4, 0.9]], [[0.3, -1.1], [0.7, 0.2]]);
+        check::<3>([[1.3, 0.2, -0.1], [-0.4, 0.9, 0.3], [0.2, 0.1, 1.1]], [[0.3, -1.1, 0.4], [0.7, 0.2, -0.5], [0.1, 0.6, 0.9]]);
+    }
 
     #[test]
     fn inverse_and_solve_agree_in_2d_and_3d() {

@@ -61,8 +61,10 @@ pub struct Model<const D: usize> {
     pub friction: Vec<FrictionNode>,
     /// Tractions on the grid's sides, as nodal loads scaled by their time functions.
     pub tractions: Vec<SideLoad<D>>,
-    /// Tractions on bodies' faces, carried by the material points of the face's outer layer.
+    /// Dead tractions on bodies' boundaries, carried by the material points nearest them.
     pub surface_loads: Vec<SurfaceLoad<D>>,
+    /// Follower pressures on bodies' boundaries, carried likewise (see [`PressureLoad`]).
+    pub pressures: Vec<PressureLoad<D>>,
     /// Friction of a plane-strain channel's side walls, if any.
     pub side_walls: Option<SideWalls>,
 }
@@ -73,6 +75,18 @@ pub struct Model<const D: usize> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SurfaceLoad<const D: usize> {
     pub forces: Vec<(u32, [f64; D])>,
+    pub factor: TimeFunction,
+}
+
+/// A pressure on (part of) a body's boundary that follows its deformation: the points nearest
+/// the boundary carry its reference area vectors A_p = Σ N dA, and a point's force is
+/// f_p = −λ(t) p cof(F_p) A_p, the current area vector n da = cof F · N dA by Nanson's formula
+/// (computed with the step's iterate, [`crate::step::pressure`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PressureLoad<const D: usize> {
+    pub areas: Vec<(u32, [f64; D])>,
+    /// p (Pa), positive pushing into the body.
+    pub pressure: f64,
     pub factor: TimeFunction,
 }
 
@@ -100,6 +114,7 @@ impl<const D: usize> Model<D> {
             friction: Vec::new(),
             tractions: Vec::new(),
             surface_loads: Vec::new(),
+            pressures: Vec::new(),
             side_walls: None,
         }
     }

@@ -7,6 +7,7 @@
 //! Under the affine transfer each point also carries the gradients of its velocity and
 //! acceleration fields ([`Affine`]; see [`crate::step::transfer`]).
 
+pub mod boundary;
 pub mod generate;
 pub mod geostatic;
 pub mod mesh_body;

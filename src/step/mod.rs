@@ -17,6 +17,7 @@ pub mod ghost;
 pub mod locate;
 pub mod newton;
 pub mod p2g;
+pub mod pressure;
 pub mod settings;
 pub mod time_scheme;
 pub mod transfer;
@@ -189,7 +190,9 @@ pub struct StepperState {
 }
 
 /// The force of the material on each rigid body (see [`crate::model::rigid`]): minus the
-/// residual of the components it prescribes, at the converged increments.
+/// residual of the components it prescribes, at the converged increments (with the follower
+/// pressures' forces on its nodes, `pressures`).
+#[allow(clippy::too_many_arguments)]
 fn body_forces<const D: usize>(
     asm: &AssemblyInput<'_, D>,
     model: &Model<D>,
@@ -197,10 +200,15 @@ fn body_forces<const D: usize>(
     nodal: &NodalFields<D>,
     du: &[[f64; D]],
     pi: &[f64],
+    pressures: &[(u32, [f64; D])],
     f_int: &mut Vec<[f64; D]>,
 ) -> BodyForces<D> {
     let wanted: Vec<bool> = cons.body.iter().map(|&b| b != crate::linalg::NONE).collect();
     assemble::nodal_internal_forces(asm, du, pi, &wanted, f_int);
+    let mut follow = Vec::new();
+    if !pressures.is_empty() {
+        pressure::nodal_forces(pressures, asm.mesh, asm.located, du, &mut follow);
+    }
     let mut forces = vec![[0.0; D]; model.rigid.len()];
     for (i, &b) in cons.body.iter().enumerate() {
         if b == crate::linalg::NONE {
@@ -209,7 +217,8 @@ fn body_forces<const D: usize>(
         for c in 0..D {
             if model.rigid[b as usize].follows[c] {
                 // Nodes that follow the body do not accelerate: no inertia term.
-                forces[b as usize][c] -= f_int[i][c] - nodal.f_ext[i][c];
+                let f_ext = nodal.f_ext[i][c] + follow.get(i).map_or(0.0, |f| f[c]);
+                forces[b as usize][c] -= f_int[i][c] - f_ext;
             }
         }
     }
@@ -316,6 +325,9 @@ pub struct Stepper<const D: usize> {
     /// Side walls' normal force on each node in the current step (see
     /// [`crate::model::side_walls`]; empty: none).
     wall_normal: Vec<f64>,
+    /// Points carrying follower pressures in the current step, with their w_p (see
+    /// [`pressure`]; empty: none).
+    pressure_points: Vec<(u32, [f64; D])>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -343,6 +355,7 @@ impl<const D: usize> Stepper<D> {
             loads: Vec::new(),
             point_loads: Vec::new(),
             wall_normal: Vec::new(),
+            pressure_points: Vec::new(),
         }
     }
 
@@ -443,6 +456,7 @@ impl<const D: usize> Stepper<D> {
             &self.loads
         };
         model.point_forces_at(t + dt, particles.len(), &mut self.point_loads);
+        pressure::prepare(model, particles, t + dt, &mut self.pressure_points);
         p2g::p2g(mesh, particles, &self.located, gravity, cons, nodal_forces, &self.point_loads, &mut self.nodal);
         times.p2g = clock.elapsed().as_secs_f64();
 
@@ -518,7 +532,8 @@ impl<const D: usize> Stepper<D> {
         if let Some(walls) = &model.side_walls {
             walls.normal_forces(mesh, particles, &self.located, &mut self.wall_normal);
         }
-        let symmetric = !mixed && model.materials.iter().all(|m| m.law.symmetric_tangent());
+        let follower = !self.pressure_points.is_empty();
+        let symmetric = !mixed && !follower && model.materials.iter().all(|m| m.law.symmetric_tangent());
         let input = NewtonInput {
             asm: AssemblyInput {
                 mesh,
@@ -540,7 +555,7 @@ impl<const D: usize> Stepper<D> {
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
             previous_internal: self.previous_internal,
-            potential: !mixed,
+            potential: !mixed && !follower,
             friction: &self.friction,
             friction_mask: &self.friction_mask,
             ghost: (!system.ghost.is_empty()).then(|| {
@@ -548,6 +563,7 @@ impl<const D: usize> Stepper<D> {
                 (&system.ghost, self.settings.ghost_penalty * g, &system.dofs)
             }),
             walls: model.side_walls.map(|w| (&self.wall_normal[..], w.mu, &system.dofs)),
+            pressures: follower.then_some((&self.pressure_points[..], &system.dofs)),
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {
@@ -576,7 +592,8 @@ impl<const D: usize> Stepper<D> {
         times.solve = report.solve_s;
 
         if !model.rigid.is_empty() {
-            self.body_forces = body_forces(&input.asm, model, cons, &self.nodal, &self.du, &self.pi, &mut self.nodal_internal);
+            self.body_forces =
+                body_forces(&input.asm, model, cons, &self.nodal, &self.du, &self.pi, &self.pressure_points, &mut self.nodal_internal);
             // A body driven into the material loads it through its prescribed nodes alone: the
             // free equations' internal forces then balance to ~0 and would be no force scale
             // for the next step. The forces on the body's nodes count as well.

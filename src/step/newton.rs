@@ -2,8 +2,9 @@
 //!
 //! Residual of the free displacement equations (docs/theory.md §1.3),
 //! `r = f_int(Δu) − f_ext + M [(1 − α_m) a_{n+1}(Δu) + α_m a_n]`, and of the pressure equations
-//! (mixed) the continuity residual of [`crate::formulation::mixed`]. The tangent is the consistent
-//! one, so convergence is quadratic near the solution.
+//! (mixed) the continuity residual of [`crate::formulation::mixed`]; f_ext holds the follower
+//! pressures at the iterate ([`super::pressure`]). The tangent is the consistent one (with their
+//! load stiffness), so convergence is quadratic near the solution.
 //!
 //! Convergence: ‖r‖ ≤ max(rel_tol · F, abs_tol), where F is the step's force scale: the largest
 //! of ‖f_ext‖, the inertia ‖M a_n‖ at the start of the step, and ‖f_int‖ of the last converged
@@ -84,6 +85,9 @@ pub struct NewtonInput<'a, const D: usize> {
     /// Side-wall friction: each node's normal force N_I, μ_w and the equation numbering (see
     /// [`crate::model::side_walls`]), if any.
     pub walls: Option<(&'a [f64], f64, &'a DofMap)>,
+    /// Follower pressures: the loaded points with their w_p and the equation numbering (see
+    /// [`super::pressure`]), if any.
+    pub pressures: Option<(&'a [(u32, [f64; D])], &'a DofMap)>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -112,6 +116,8 @@ pub struct NewtonWork {
     values: Vec<f64>,
     rhs: Vec<f64>,
     delta: Vec<f64>,
+    /// The follower pressures' nodal forces at the iterate, per equation.
+    follow: Vec<f64>,
 }
 
 /// Iterate from the current `du`, `pi` (all mesh nodes) to convergence.
@@ -167,6 +173,14 @@ pub fn solve<const D: usize>(
         if let Some((g, scale, dofs)) = inp.ghost {
             g.add(scale, du, dofs, &mut work.r, tangent.then_some(&mut work.values[..]));
         }
+        if let Some((points, dofs)) = inp.pressures {
+            work.follow.clear();
+            work.follow.resize(n, 0.0);
+            let (mesh, located) = (inp.asm.mesh, inp.asm.located);
+            super::pressure::add(points, mesh, located, du, dofs, inp.pattern, &mut work.follow, tangent.then_some(&mut work.values[..]));
+        } else {
+            work.follow.clear();
+        }
         let (mut fi, mut fe, mut fm, mut res) = (0.0, 0.0, 0.0, 0.0);
         let mut fan = 0.0;
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
@@ -174,7 +188,7 @@ pub fn solve<const D: usize>(
             if c < D {
                 let m = nodal.mass[node];
                 let f_int = work.r[g];
-                let f_ext = nodal.f_ext[node][c];
+                let f_ext = nodal.f_ext[node][c] + work.follow.get(g).copied().unwrap_or(0.0);
                 let inertia = inp.integ.inertia(m, du[node][c], nodal.v[node][c], nodal.a[node][c]);
                 work.r[g] = f_int - f_ext + inertia;
                 if tangent {
