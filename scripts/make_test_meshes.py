@@ -63,6 +63,39 @@ def slope3d(name, hexes=False):
     gmsh.finalize()
 
 
+def quarter_ring(name, size, depth=None):
+    """A quarter of a thick cylinder, 0.5 <= r <= 1 m, x, y >= 0 (physical "steel"), with its
+    bore (r = 0.5) and rim (r = 1) as named physical curves; with `depth`, extruded along z
+    (a volume "steel" with surfaces "bore" and "rim")."""
+    gmsh.initialize()
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add(name)
+    occ = gmsh.model.occ
+    outer = occ.addDisk(0, 0, 0, 1.0, 1.0)
+    inner = occ.addDisk(0, 0, 0, 0.5, 0.5)
+    quad = occ.addRectangle(0, 0, 0, 2, 2)
+    ring, _ = occ.cut([(2, outer)], [(2, inner)])
+    piece, _ = occ.intersect(ring, [(2, quad)])
+    if depth is not None:
+        piece = [e for e in occ.extrude(piece, 0, 0, depth) if e[0] == 3]
+    occ.synchronize()
+    dim = 3 if depth is not None else 2
+    gmsh.model.addPhysicalGroup(dim, [e[1] for e in piece], name="steel")
+    bore, rim = [], []
+    for d, t in gmsh.model.getEntities(dim - 1):
+        x, y, z = gmsh.model.occ.getCenterOfMass(d, t)
+        r = (x * x + y * y) ** 0.5
+        if min(x, y) > 1e-6:
+            (bore if r < 0.75 else rim).append(t)
+    gmsh.model.addPhysicalGroup(dim - 1, bore, name="bore")
+    gmsh.model.addPhysicalGroup(dim - 1, rim, name="rim")
+    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+    gmsh.model.mesh.generate(dim)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.write(os.path.join(OUT, name + ".msh"))
+    gmsh.finalize()
+
+
 os.makedirs(OUT, exist_ok=True)
 layered("layers_tri")
 layered("layers_quad", quads=True)
@@ -70,3 +103,6 @@ layered("layers_tri_binary", binary=True)
 layered("layers_tri6", order=2)
 slope3d("wedge_tet")
 slope3d("block_hex", hexes=True)
+quarter_ring("ring_tri", 0.05)
+quarter_ring("ring_tri_fine", 0.025)
+quarter_ring("ring_tet", 0.1, depth=0.2)

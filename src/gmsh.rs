@@ -1,6 +1,7 @@
 //! Gmsh `.msh` 4.1 meshes (ASCII or binary), read with `mshio`: the nodes, the linear elements of
-//! one dimension (3-node triangles and 4-node quadrilaterals in 2D, 4-node tetrahedra and 8-node
-//! hexahedra in 3D: Gmsh orders their nodes as VTK does) and the physical group each belongs to,
+//! one dimension (2-node lines in 1D, 3-node triangles and 4-node quadrilaterals in 2D, 4-node
+//! tetrahedra and 8-node hexahedra in 3D: Gmsh orders their nodes as VTK does) and the physical
+//! group each belongs to,
 //! with the groups' names from the `$PhysicalNames` section (which `mshio` skips; it is text in
 //! either encoding).
 
@@ -10,6 +11,7 @@ use std::path::Path;
 /// A linear element kind of a Gmsh mesh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CellKind {
+    Line,
     Triangle,
     Quad,
     Tetrahedron,
@@ -19,12 +21,14 @@ pub enum CellKind {
 impl CellKind {
     pub fn dim(self) -> usize {
         match self {
+            CellKind::Line => 1,
             CellKind::Triangle | CellKind::Quad => 2,
             _ => 3,
         }
     }
     pub fn nodes(self) -> usize {
         match self {
+            CellKind::Line => 2,
             CellKind::Triangle => 3,
             CellKind::Quad | CellKind::Tetrahedron => 4,
             CellKind::Hexahedron => 8,
@@ -32,6 +36,7 @@ impl CellKind {
     }
     pub fn name(self) -> &'static str {
         match self {
+            CellKind::Line => "line",
             CellKind::Triangle => "triangle",
             CellKind::Quad => "quadrilateral",
             CellKind::Tetrahedron => "tetrahedron",
@@ -130,6 +135,7 @@ pub fn parse(bytes: &[u8], dim: usize) -> Result<GmshMesh, String> {
             continue;
         }
         let kind = match block.element_type {
+            mshio::ElementType::Lin2 => CellKind::Line,
             mshio::ElementType::Tri3 => CellKind::Triangle,
             mshio::ElementType::Qua4 => CellKind::Quad,
             mshio::ElementType::Tet4 => CellKind::Tetrahedron,
@@ -206,7 +212,7 @@ pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, el
         let _ = writeln!(s, "{:?} {:?} {:?}", x[0], x[1], x[2]);
     }
     let _ = writeln!(s, "$EndNodes");
-    let kinds: Vec<CellKind> = [CellKind::Triangle, CellKind::Quad, CellKind::Tetrahedron, CellKind::Hexahedron]
+    let kinds: Vec<CellKind> = [CellKind::Line, CellKind::Triangle, CellKind::Quad, CellKind::Tetrahedron, CellKind::Hexahedron]
         .into_iter()
         .filter(|k| elements.iter().any(|(e, _)| e == k))
         .collect();
@@ -215,6 +221,7 @@ pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, el
     for kind in kinds {
         let of_kind: Vec<&Vec<usize>> = elements.iter().filter(|(k, _)| *k == kind).map(|(_, n)| n).collect();
         let gmsh_type = match kind {
+            CellKind::Line => 1,
             CellKind::Triangle => 2,
             CellKind::Quad => 3,
             CellKind::Tetrahedron => 4,

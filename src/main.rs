@@ -431,7 +431,10 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     for spec in &case.spec.loads.surface {
         let part = match (&spec.side, &spec.min, &spec.max) {
             (Some(side), _, _) => format!("{side} face of {}", spec.body),
-            (None, None, None) => format!("boundary of {}", spec.body),
+            (None, None, None) => match &spec.group {
+                Some(g) => format!("faces {g:?} of {}", spec.body),
+                None => format!("boundary of {}", spec.body),
+            },
             _ => format!(
                 "boundary of {} within {:?} … {:?}",
                 spec.body,

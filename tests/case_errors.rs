@@ -402,6 +402,7 @@ fn surface_load_errors_name_key_and_value() {
         ("max = [1.0]\npressure = 1.0", &["loads.surface[0].max", "[1.0]", "2 components"]),
         ("pressure = nan", &["loads.surface[0].pressure", "NaN"]),
         ("side = \"top\"\ntraction = [1.0]", &["loads.surface[0].traction", "2 finite"]),
+        ("group = \"bore\"\npressure = 1.0", &["loads.surface[0].group", "\"bore\"", "not a mesh"]),
     ] {
         let Err(e) = with(load) else { panic!("accepted {load}") };
         for part in parts {

@@ -191,40 +191,67 @@ rel_tol = 1e-10
     )
 }
 
-#[test]
-fn a_pressurised_thick_cylinder_converges_to_lame_s_solution() {
-    // Lamé, plane strain: u(r) = (1 + ν)/E [(1 − 2ν) A r + B / r], A = p a²/(b² − a²),
-    // B = p a² b²/(b² − a²). p/E = 1e-4, so the finite-strain answer differs from the linear
-    // one by ~2e-4 of u (the hoop strain; at p/E = 1e-3 that floor, 3.2e-3, hid the
-    // convergence), and the 32 chords per arc move the bore by 1 − cos(π/128) = 3e-4; the load
-    // carried a quarter cell inside the bore is an error of first order in h. The
-    // volume-weighted RMS error of the points' radial displacement (measured 4.3e-3 at h = 0.05 m,
-    // b − a = 10 cells, and 2.2e-3 at 0.025 m) is held to 1% at h = 0.05 m and must fall by more
-    // than 1.6× at h/2.
-    let (a, b, p, e, nu) = (0.5, 1.0, 1e2, 1e6, 0.3);
+/// The same quarter ring as a Gmsh mesh body (`tests/data/ring_tri*.msh`,
+/// scripts/make_test_meshes.py), its bore the named physical curve "bore".
+fn meshed_ring(h: f64, file: &str, p: f64) -> String {
+    let polygon = quarter_ring(h, 4, 0.5, 1.0, p);
+    let start = polygon.find("[[bodies]]").unwrap();
+    let end = polygon.find("[solver]").unwrap();
+    let body = format!("[[bodies]]\nname = \"ring\"\nshape = \"mesh\"\nfile = \"{file}\"\nmaterial = \"steel\"\npoints_per_cell = 12\n\n");
+    format!("{}{body}{}", &polygon[..start], &polygon[end..]).replace("max = [0.5, 0.5]\npressure", "group = \"bore\"\npressure")
+}
+
+/// Volume-weighted RMS error of the points' radial displacement against Lamé's plane-strain
+/// u(r) = (1 + ν)/E [(1 − 2ν) A r + B / r], A = p a²/(b² − a²), B = p a² b²/(b² − a²), after one
+/// quasi-static step of a case built from `text` (read as if it lay in tests/data).
+fn lame_error(text: &str, (a, b, p): (f64, f64, f64)) -> (f64, usize) {
+    let (e, nu) = (1e6, 0.3);
     let (ca, cb) = (p * a * a / (b * b - a * a), p * a * a * b * b / (b * b - a * a));
     let exact = |r: f64| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r);
-    let mut errors = Vec::new();
-    for h in [0.05, 0.025] {
-        let mut sim = simulation::<2>(&quarter_ring(h, 32, a, b, p));
-        let total: f64 = sim.model.pressures[0].areas.iter().map(|(_, v)| v[0]).sum();
-        // Σ N dA over the bore, x component: −(chord sum) ≈ −a.
-        assert!((total + a).abs() < 1e-3 * a, "the bore's area vector {total}");
-        sim.advance_to(1.0, &mut ()).unwrap();
-        let ps = &sim.particles;
-        let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..ps.len() {
-            let x0: [f64; 2] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
-            let r = x0[0].hypot(x0[1]);
-            let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-            num += ps.volume0[i] * (ur - exact(r)).powi(2);
-            den += ps.volume0[i] * exact(r).powi(2);
-        }
-        let err = (num / den).sqrt();
-        eprintln!("h = {h}: {} points, RMS radial displacement error {err:.4e} (u(a) = {:.4e} m)", ps.len(), exact(a));
-        errors.push(err);
+    let case = talus::case::Case::from_str(text, std::path::Path::new("tests/data/ring.toml"), &[]).unwrap();
+    let built = talus::case::build::<2>(&case).unwrap_or_else(|e| panic!("{e}"));
+    let total: f64 = built.model.pressures[0].areas.iter().map(|(_, v)| v[0]).sum();
+    // Σ N dA over the bore, x component: minus its projection on the y axis, −a.
+    assert!((total + a).abs() < 1e-12, "the bore's area vector {total}");
+    let mut sim = talus::simulation::Simulation::new(built.model, built.particles, built.settings, built.control.step_control());
+    sim.advance_to(1.0, &mut ()).unwrap();
+    let ps = &sim.particles;
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..ps.len() {
+        let x0: [f64; 2] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
+        let r = x0[0].hypot(x0[1]);
+        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
+        num += ps.volume0[i] * (ur - exact(r)).powi(2);
+        den += ps.volume0[i] * exact(r).powi(2);
     }
-    assert!(errors[0] < 0.01 && errors[0] / errors[1] > 1.6, "errors {errors:?}");
+    ((num / den).sqrt(), ps.len())
+}
+
+#[test]
+fn a_pressurised_thick_cylinder_converges_to_lame_s_solution() {
+    // p/E = 1e-4, so the finite-strain answer differs from the linear one by ~2e-4 of u (the
+    // hoop strain; at p/E = 1e-3 that floor, 3.2e-3, hid the convergence). The load carried a
+    // quarter cell inside the bore is an error of first order in h. The bore is a polygon of 32
+    // chords per arc (moving it by 1 − cos(π/128) = 3e-4), or a Gmsh mesh whose physical curve
+    // "bore" the load names (elements of about h, 12 points each). The volume-weighted RMS error
+    // of the points' radial displacement (measured, polygon: 4.3e-3 at h = 0.05 m, b − a = 10
+    // cells, 2.2e-3 at 0.025 m; mesh: 4.5e-3, 7.7e-4) is held to 1% at h = 0.05 m and must fall
+    // by more than 1.6× at h/2. With 6 points per mesh element it stalls (3.2e-3, 2.9e-3): the
+    // points of an unstructured body mesh integrate the grid's cells unevenly, an error that
+    // does not shrink when mesh and grid are refined together.
+    let (a, b, p) = (0.5, 1.0, 1e2);
+    for (name, texts) in [
+        ("polygon", [quarter_ring(0.05, 32, a, b, p), quarter_ring(0.025, 32, a, b, p)]),
+        ("mesh", [meshed_ring(0.05, "ring_tri.msh", p), meshed_ring(0.025, "ring_tri_fine.msh", p)]),
+    ] {
+        let mut errors = Vec::new();
+        for (h, text) in [0.05, 0.025].into_iter().zip(&texts) {
+            let (err, points) = lame_error(text, (a, b, p));
+            eprintln!("{name}, h = {h}: {points} points, RMS radial displacement error {err:.4e}");
+            errors.push(err);
+        }
+        assert!(errors[0] < 0.01 && errors[0] / errors[1] > 1.6, "{name}: errors {errors:?}");
+    }
 }
 
 #[test]
@@ -296,4 +323,95 @@ rel_tol = 1e-10
     eprintln!("floor force {floor:?}, pressure resultant {load:?} (dead: −6e4 N/m)");
     assert!(load[1] < -6e4 * (1.0 + 1e-3), "the face must have lengthened: resultant {load:?}");
     assert!((floor[1] - load[1]).abs() < 1e-8 * load[1].abs(), "floor {floor:?} against the load {load:?}");
+}
+
+#[test]
+fn the_3d_ring_s_bore_takes_a_follower_pressure_from_its_named_faces() {
+    // The quarter ring extruded 0.2 m along z as tetrahedra (`tests/data/ring_tet.msh`), smooth
+    // on x = 0, y = 0 and both z faces: plane strain, so Lamé's u(r) again. The bore's named
+    // surface "bore" is planar triangles on r = 0.5, whose Σ N dA is minus its projections on
+    // the coordinate planes, (−a H, −a H, 0), to round-off. On hexahedra of 0.1 m (b − a = 5
+    // cells; the tetrahedra 0.1 m, 4 points each) the RMS radial displacement error is held to
+    // 3% (measured 1.66%; the 2D ring at 10 cells is at 0.3–0.4%, first order), and the
+    // out-of-plane displacement to 1% of u(a) (measured 0.4%: the unstructured tetrahedra are
+    // not symmetric about the mid-plane).
+    let (a, b, p, depth) = (0.5, 1.0, 1e2, 0.2);
+    let text = format!(
+        r#"
+[grid]
+min = [0.0, 0.0, 0.0]
+max = [1.2, 1.2, {depth}]
+cell_size = 0.1
+element = "hexahedron"
+
+[boundary]
+left = "slip"
+front = "slip"
+bottom = "slip"
+top = "slip"
+
+[loads]
+gravity = [0.0, 0.0, 0.0]
+
+[[loads.surface]]
+body = "ring"
+group = "bore"
+pressure = {p}
+
+[materials.steel]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+
+[[bodies]]
+name = "ring"
+shape = "mesh"
+file = "ring_tet.msh"
+material = "steel"
+
+[solver]
+time_scheme = "quasi_static"
+dt = 1.0
+end_time = 1.0
+rel_tol = 1e-10
+"#
+    );
+    let case = talus::case::Case::from_str(&text, std::path::Path::new("tests/data/ring.toml"), &[]).unwrap();
+    let built = talus::case::build::<3>(&case).unwrap_or_else(|e| panic!("{e}"));
+    let sum: Vec<f64> = (0..3).map(|k| built.model.pressures[0].areas.iter().map(|(_, v)| v[k]).sum()).collect();
+    eprintln!("bore Σ N dA = {sum:?} (against [−{}, −{}, 0])", a * depth, a * depth);
+    for k in 0..2 {
+        assert!((sum[k] + a * depth).abs() < 1e-12, "Σ N dA = {sum:?}");
+    }
+    assert!(sum[2].abs() < 1e-12, "Σ N dA = {sum:?}");
+    let (e, nu) = (1e6, 0.3);
+    let (ca, cb) = (p * a * a / (b * b - a * a), p * a * a * b * b / (b * b - a * a));
+    let exact = |r: f64| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r);
+    let mut sim = talus::simulation::Simulation::new(built.model, built.particles, built.settings, built.control.step_control());
+    sim.advance_to(1.0, &mut ()).unwrap();
+    let ps = &sim.particles;
+    let (mut num, mut den, mut uz) = (0.0, 0.0, 0.0f64);
+    for i in 0..ps.len() {
+        let x0: [f64; 3] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
+        let r = x0[0].hypot(x0[1]);
+        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
+        num += ps.volume0[i] * (ur - exact(r)).powi(2);
+        den += ps.volume0[i] * exact(r).powi(2);
+        uz = uz.max(ps.u[i][2].abs());
+    }
+    let err = (num / den).sqrt();
+    eprintln!("3D ring: {} points, RMS radial displacement error {err:.4e}, max |u_z| {uz:.2e}", ps.len());
+    assert!(err < 0.03 && uz < 1e-2 * exact(a), "error {err}, u_z {uz}");
+}
+
+#[test]
+fn a_load_s_group_must_be_one_of_the_mesh_s_named_faces() {
+    let text = meshed_ring(0.05, "ring_tri.msh", 1e2).replace("group = \"bore\"", "group = \"lining\"");
+    let case = talus::case::Case::from_str(&text, std::path::Path::new("tests/data/ring.toml"), &[]).unwrap();
+    let Err(e) = talus::case::build::<2>(&case) else { panic!("accepted an unknown group") };
+    let e = e.to_string();
+    for part in ["ring.toml", "loads.surface[0].group", "\"lining\"", "bore, rim"] {
+        assert!(e.contains(part), "'{part}' not in: {e}");
+    }
 }

@@ -27,8 +27,11 @@ pub(super) fn mesh_shape<const D: usize>(
             format!("holds {n} {D}D elements of Gmsh type {t}; only linear triangles, quadrilaterals, tetrahedra and hexahedra are read (mesh with order 1)"),
         ));
     }
+    let faces = face_groups::<D>(&path).map_err(|m| c.err(key("file"), file, format!("{}: {m}", path.display())))?;
     let built = |group_of: &dyn Fn(Option<i32>) -> Option<u16>, names: Vec<String>| {
-        MeshBody::<D>::from_gmsh(&mesh, group_of, names).map_err(|m| c.err(key("file"), file, m))
+        let mut body = MeshBody::<D>::from_gmsh(&mesh, group_of, names).map_err(|m| c.err(key("file"), file, m))?;
+        body.face_groups = faces.clone();
+        Ok::<_, CaseError>(body)
     };
     match (material, materials.is_empty()) {
         (Some(m), true) => {
@@ -77,4 +80,18 @@ pub(super) fn mesh_shape<const D: usize>(
             Err(c.err(key("material"), "missing", "a mesh body needs material (for every element) or materials (per physical group)"))
         }
     }
+}
+
+/// The file's physical groups one dimension down (lines in 2D, triangles and quadrilaterals in
+/// 3D), by name (or tag, when unnamed), each face its corners: what a surface load's `group`
+/// names.
+fn face_groups<const D: usize>(path: &Path) -> Result<Vec<(String, Vec<Vec<[f64; D]>>)>, String> {
+    let faces = crate::gmsh::read(path, D - 1)?;
+    let mut groups: BTreeMap<i32, Vec<Vec<[f64; D]>>> = BTreeMap::new();
+    for cell in &faces.cells {
+        if let Some(t) = cell.group {
+            groups.entry(t).or_default().push(cell.nodes.iter().map(|n| std::array::from_fn(|k| n[k])).collect());
+        }
+    }
+    Ok(groups.into_iter().map(|(t, f)| (faces.names.get(&((D - 1) as i32, t)).cloned().unwrap_or_else(|| t.to_string()), f)).collect())
 }

@@ -140,7 +140,8 @@ pub struct LoadsSpec {
 }
 
 /// A uniform traction (dead) or pressure (following the deformation) on a body's boundary, or
-/// the part of it chosen by `side` (a box's face) or `min`/`max` (a window), carried by the
+/// the part of it chosen by `side` (a box's face), `group` (a mesh body's named faces) or
+/// `min`/`max` (a window), carried by the
 /// points nearest it.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -150,6 +151,9 @@ pub struct SurfaceLoadSpec {
     /// A box body's face: `left`, `right`, `bottom`, `top` (and `front`, `back` in 3D).
     #[serde(default)]
     pub side: Option<String>,
+    /// A mesh body's named group of faces (a physical group of lines in 2D, of surfaces in 3D).
+    #[serde(default)]
+    pub group: Option<String>,
     /// Load only the boundary whose pieces' centres lie within [min, max] (m).
     #[serde(default)]
     pub min: Option<Vec<f64>>,

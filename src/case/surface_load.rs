@@ -2,9 +2,9 @@
 //! body's own points nearest it.
 //!
 //! The boundary — a box's faces, a polygon's edges (holes included), a mesh body's free element
-//! faces ([`crate::particles::boundary`]) — is cut into pieces of at most a quarter cell, and
-//! the part chosen (a box's `side`, the pieces whose centres lie in a `min`/`max` window, or
-//! all of it) hands each piece's reference area vector N dA to the body's point nearest the
+//! faces or a named group of them ([`crate::particles::boundary`]) — is cut into pieces of at
+//! most a quarter cell, and the part chosen (a box's `side`, a mesh body's `group`, the pieces
+//! whose centres lie in a `min`/`max` window, or all of it) hands each piece's reference area vector N dA to the body's point nearest the
 //! piece's centre. A point's share A_p is the sum of its pieces', so Σ_p A_p is the chosen
 //! boundary's exact Σ N dA, and the load moves with the material (a soil surface below the
 //! grid's top, a tunnel's lining, a block's side):
@@ -22,7 +22,7 @@ use super::schema::SurfaceLoadSpec;
 use crate::math::dim::{Vector, distance, side_names};
 use crate::model::{Model, PressureLoad, SurfaceLoad};
 use crate::particles::Particles;
-use crate::particles::boundary::{Facet, facets};
+use crate::particles::boundary::{Facet, facets, group_facets};
 use crate::particles::generate::BodyShape;
 use std::collections::{BTreeMap, HashMap};
 
@@ -48,7 +48,11 @@ pub(super) fn apply<const D: usize>(
             .position(|n| *n == s.body)
             .ok_or_else(|| c.err(key("body"), &s.body, format!("no such body (defined: {})", names.join(", "))))?;
         s.factor.check().map_err(|m| c.err(key("factor"), &s.factor, m))?;
-        let all = facets(&shapes[b], h / PIECES_PER_CELL).map_err(|m| c.err(key("body"), &s.body, m))?;
+        let all = match (&s.group, &shapes[b]) {
+            (None, shape) => facets(shape, h / PIECES_PER_CELL).map_err(|m| c.err(key("body"), &s.body, m))?,
+            (Some(g), BodyShape::Mesh(m)) => group_facets(m, g, h / PIECES_PER_CELL).map_err(|m| c.err(key("group"), g, m))?,
+            (Some(g), _) => return Err(c.err(key("group"), g, "names a mesh body's group of faces; this body is not a mesh")),
+        };
         let chosen = choose(c, s, &key, &shapes[b], all)?;
         let areas = carry(c, &key, &s.body, b, &chosen, h, particles)?;
         match (&s.traction, s.pressure) {
@@ -122,7 +126,8 @@ fn choose<const D: usize>(
         let (k, v) = match (&s.side, &s.min, &s.max) {
             (Some(side), _, _) => ("side", format!("{side:?}")),
             (_, Some(m), _) => ("min", format!("{m:?}")),
-            (_, _, m) => ("max", format!("{m:?}")),
+            (_, _, Some(m)) => ("max", format!("{m:?}")),
+            _ => ("group", format!("{:?}", s.group)),
         };
         return Err(c.err(key(k), v, "chooses no part of the body's boundary"));
     }

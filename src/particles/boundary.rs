@@ -15,6 +15,7 @@
 //! Cylinders have no facets yet.
 
 use super::generate::BodyShape;
+use super::mesh_body::{MeshBody, MeshCell};
 use crate::grid::faces::local_faces;
 use crate::math::dim::{Vector, dot};
 use std::collections::HashMap;
@@ -46,36 +47,74 @@ pub fn facets<const D: usize>(shape: &BodyShape<D>, size: f64) -> Result<Vec<Fac
         }
         BodyShape::Cylinder { .. } => return Err("surface loads on cylinders are not supported yet".into()),
         BodyShape::Mesh(m) => {
-            // Face key (its corners' coordinates, sorted) → (cell, local face) of the first
-            // cell holding it; a second holder removes it.
-            let key = |c: &[[f64; D]; 8], f: &[usize]| {
-                let mut k: Vec<[u64; D]> = f.iter().map(|&l| c[l].map(f64::to_bits)).collect();
-                k.sort_unstable();
-                k
-            };
-            let mut open: HashMap<Vec<[u64; D]>, (usize, usize)> = HashMap::new();
-            let mut order = Vec::new();
-            for (i, c) in m.cells.iter().enumerate() {
-                for (lf, f) in local_faces(c.kind).iter().enumerate() {
-                    let k = key(&c.corners, f);
-                    if open.remove(&k).is_none() {
-                        open.insert(k.clone(), (i, lf));
-                        order.push(k);
-                    }
-                }
-            }
-            // In the cells' order, whatever the hash map's.
-            for k in order {
-                let Some(&(i, lf)) = open.get(&k) else { continue };
-                let c = &m.cells[i];
-                let corners: Vec<Vector<D>> = local_faces(c.kind)[lf].iter().map(|&l| c.corners[l]).collect();
-                let n = c.kind.nodes();
-                let centroid: Vector<D> = std::array::from_fn(|d| c.corners[..n].iter().map(|p| p[d]).sum::<f64>() / n as f64);
-                mesh_face(&corners, &centroid, size, &mut out);
+            let free = free_faces(m);
+            for (i, lf) in free.order.iter().filter_map(|k| free.open.get(k)) {
+                let c = &m.cells[*i];
+                let corners: Vec<Vector<D>> = local_faces(c.kind)[*lf].iter().map(|&l| c.corners[l]).collect();
+                mesh_face(&corners, &centroid(c), size, &mut out);
             }
         }
     }
     Ok(out)
+}
+
+/// The facets of a mesh body's named group of faces (a physical group one dimension down in its
+/// Gmsh file), each oriented away from the element it bounds; an error when the group is not
+/// known or a face of it is not on the body's boundary.
+pub fn group_facets<const D: usize>(m: &MeshBody<D>, name: &str, size: f64) -> Result<Vec<Facet<D>>, String> {
+    let known: Vec<&str> = m.face_groups.iter().map(|(n, _)| n.as_str()).collect();
+    let (_, faces) = m.face_groups.iter().find(|(n, _)| n == name).ok_or_else(|| {
+        format!(
+            "no such group of {} in the body's mesh (it has: {})",
+            if D == 2 { "lines" } else { "faces" },
+            if known.is_empty() { "none".to_string() } else { known.join(", ") }
+        )
+    })?;
+    let free = free_faces(m);
+    let mut out = Vec::new();
+    for f in faces {
+        let Some(&(i, _)) = free.open.get(&key(f)) else {
+            return Err(format!("has a face at {:?} that is not on the body's boundary", f[0]));
+        };
+        mesh_face(f, &centroid(&m.cells[i]), size, &mut out);
+    }
+    Ok(out)
+}
+
+/// A face's key: its corners' coordinates, sorted (Gmsh gives each node's once).
+fn key<const D: usize>(corners: &[Vector<D>]) -> Vec<[u64; D]> {
+    let mut k: Vec<[u64; D]> = corners.iter().map(|c| c.map(f64::to_bits)).collect();
+    k.sort_unstable();
+    k
+}
+
+/// The faces of a mesh body that one element alone holds: key → (element, local face), and
+/// their keys in the elements' order.
+struct FreeFaces<const D: usize> {
+    open: HashMap<Vec<[u64; D]>, (usize, usize)>,
+    order: Vec<Vec<[u64; D]>>,
+}
+
+fn free_faces<const D: usize>(m: &MeshBody<D>) -> FreeFaces<D> {
+    let mut open = HashMap::new();
+    let mut order = Vec::new();
+    for (i, c) in m.cells.iter().enumerate() {
+        for (lf, f) in local_faces(c.kind).iter().enumerate() {
+            let corners: Vec<Vector<D>> = f.iter().map(|&l| c.corners[l]).collect();
+            let k = key(&corners);
+            // A second holder removes it.
+            if open.remove(&k).is_none() {
+                open.insert(k.clone(), (i, lf));
+                order.push(k);
+            }
+        }
+    }
+    FreeFaces { open, order }
+}
+
+fn centroid<const D: usize>(c: &MeshCell<D>) -> Vector<D> {
+    let n = c.kind.nodes();
+    std::array::from_fn(|d| c.corners[..n].iter().map(|p| p[d]).sum::<f64>() / n as f64)
 }
 
 fn pieces(length: f64, size: f64) -> usize {
@@ -218,7 +257,6 @@ fn mesh_face<const D: usize>(corners: &[Vector<D>], centroid: &Vector<D>, size: 
 mod tests {
     use super::*;
     use crate::grid::ElementKind;
-    use crate::particles::mesh_body::{MeshBody, MeshCell};
     use std::sync::Arc;
 
     fn sum<const D: usize>(f: &[Facet<D>]) -> Vector<D> {

@@ -39,6 +39,9 @@ pub struct MeshBody<const D: usize> {
     pub cells: Vec<MeshCell<D>>,
     /// The groups' names (index = the cells' group).
     pub groups: Vec<String>,
+    /// Named groups of faces (the file's physical groups one dimension down: lines in 2D,
+    /// triangles and quadrilaterals in 3D), each face its corners in order.
+    pub face_groups: Vec<(String, Vec<Vec<[f64; D]>>)>,
     pieces: Vec<Piece<D>>,
     lo: [f64; D],
     hi: [f64; D],
@@ -77,6 +80,7 @@ impl<const D: usize> MeshBody<D> {
                 continue;
             }
             let kind = match c.kind {
+                CellKind::Line => continue,
                 CellKind::Triangle => ElementKind::Tri3,
                 CellKind::Quad => ElementKind::Quad4,
                 CellKind::Tetrahedron => ElementKind::Tet4,
@@ -131,7 +135,7 @@ impl<const D: usize> MeshBody<D> {
             bin *= 1.5;
         }
         let bins: [usize; D] = std::array::from_fn(|d| ((extent[d] / bin).ceil() as usize).max(1));
-        let mut body = Self { cells, groups, pieces, lo, hi, bin, bins, start: Vec::new(), members: Vec::new() };
+        let mut body = Self { cells, groups, face_groups: Vec::new(), pieces, lo, hi, bin, bins, start: Vec::new(), members: Vec::new() };
         let nbins: usize = bins.iter().product();
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nbins];
         for (k, p) in body.pieces.iter().enumerate() {
