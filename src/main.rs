@@ -407,6 +407,15 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         other => talus::case::spelt(other),
     };
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
+    for (plane, nodes) in &b.model.planes {
+        let v = |x: &[f64; D]| x.iter().map(|c| format!("{c:.4}")).collect::<Vec<_>>().join(", ");
+        println!(
+            "  plane      slip, through ({}), normal ({}), {} grid nodes on or behind it",
+            v(&plane.point),
+            v(&plane.normal),
+            nodes.len()
+        );
+    }
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
     println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
     let touching = b.tractions_on_material();

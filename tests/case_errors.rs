@@ -414,3 +414,22 @@ fn surface_load_errors_name_key_and_value() {
     let sum: Vec<f64> = (0..2).map(|k| b.model.pressures[0].areas.iter().map(|(_, a)| a[k]).sum()).collect();
     assert!(sum.iter().all(|s| s.abs() < 1e-12), "Σ N dA = {sum:?}");
 }
+
+#[test]
+fn plane_errors_name_key_and_value() {
+    let bad = |plane: &str, parts: &[&str]| {
+        let sets = [format!("boundary.planes=[{plane}]")];
+        let e = match Case::load(Path::new("cases/column_collapse_quick.toml"), &sets).and_then(|c| build::<2>(&c).map(|_| ())) {
+            Ok(_) => panic!("accepted {plane}"),
+            Err(e) => e.to_string(),
+        };
+        for part in parts {
+            assert!(e.contains(part), "'{part}' not in: {e}");
+        }
+    };
+    bad("{point=[0.0],normal=[0.0,1.0]}", &["column_collapse_quick.toml", "boundary.planes[0].point", "[0.0]", "2 finite"]);
+    bad("{point=[0.0,0.0],normal=[0.0,0.0]}", &["boundary.planes[0].normal", "[0.0, 0.0]", "not all zero"]);
+    bad("{point=[0.0,-5.0],normal=[0.0,1.0]}", &["boundary.planes[0].point", "[0.0, -5.0]", "outside the grid"]);
+    // Planes are smooth: friction on them is not offered (src/model/plane.rs says why).
+    bad("{point=[0.0,0.0],normal=[0.0,1.0],friction=0.3}", &["boundary.planes[0].friction", "unknown field"]);
+}

@@ -398,6 +398,34 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         )?;
         model.side_walls = Some(crate::model::SideWalls { width: w.width, mu: w.friction });
     }
+    for (i, pl) in b.planes.iter().enumerate() {
+        let key = |k: &str| format!("boundary.planes[{i}].{k}");
+        c.require(
+            pl.point.len() == D && pl.point.iter().all(|v| v.is_finite()),
+            &key("point"),
+            &pl.point,
+            &format!("needs {D} finite components (m)"),
+        )?;
+        let length = pl.normal.iter().map(|v| v * v).sum::<f64>().sqrt();
+        c.require(
+            pl.normal.len() == D && length.is_finite() && length > 0.0,
+            &key("normal"),
+            &pl.normal,
+            &format!("needs {D} finite components, not all zero (pointing into the material)"),
+        )?;
+        let plane = crate::model::plane::Plane {
+            point: std::array::from_fn(|k| pl.point[k]),
+            normal: std::array::from_fn(|k| pl.normal[k] / length),
+        };
+        let nodes = plane.contact_nodes(&model.mesh);
+        c.require(
+            !nodes.is_empty() && nodes.len() < model.mesh.n_nodes(),
+            &key("point"),
+            &pl.point,
+            "puts the plane outside the grid (no grid node lies on or behind it, or every one does)",
+        )?;
+        model.planes.push((plane, nodes));
+    }
     let condition = |name: &str| match name {
         "left" => b.left,
         "right" => b.right,

@@ -109,6 +109,20 @@ pub struct BoundarySpec {
     /// Friction of the side walls of a plane-strain channel (2D only).
     #[serde(default)]
     pub side_walls: Option<SideWallsSpec>,
+    /// Rigid slip planes of any orientation (inclined floors, smooth walls inside the grid).
+    #[serde(default)]
+    pub planes: Vec<PlaneSpec>,
+}
+
+/// `[[boundary.planes]]`: a rigid slip plane through `point` with `normal` pointing into the
+/// material (its nodes' normal motion held both ways, as a side's `slip`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    /// A point on the plane (m).
+    pub point: Vec<f64>,
+    /// Its normal, from the wall into the material (any length).
+    pub normal: Vec<f64>,
 }
 
 /// `boundary.side_walls`: the channel's width and the walls' Coulomb coefficient.

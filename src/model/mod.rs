@@ -3,6 +3,7 @@
 //! moving with the [`rigid`] bodies.
 
 pub mod friction;
+pub mod plane;
 pub mod rigid;
 pub mod side_walls;
 pub mod time_function;
@@ -67,6 +68,8 @@ pub struct Model<const D: usize> {
     pub pressures: Vec<PressureLoad<D>>,
     /// Friction of a plane-strain channel's side walls, if any.
     pub side_walls: Option<SideWalls>,
+    /// Rigid planes of any orientation, each with its contact nodes (see [`plane`]).
+    pub planes: Vec<(plane::Plane<D>, Vec<u32>)>,
 }
 
 /// A traction on a body's face as forces on material points (by index): they move with the
@@ -116,6 +119,7 @@ impl<const D: usize> Model<D> {
             surface_loads: Vec::new(),
             pressures: Vec::new(),
             side_walls: None,
+            planes: Vec::new(),
         }
     }
 

@@ -328,6 +328,8 @@ pub struct Stepper<const D: usize> {
     /// Points carrying follower pressures in the current step, with their w_p (see
     /// [`pressure`]; empty: none).
     pressure_points: Vec<(u32, [f64; D])>,
+    /// Contact nodes of rigid planes in the current step: (node, plane) with a free component.
+    plane_contacts: Vec<(u32, u16)>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -356,6 +358,7 @@ impl<const D: usize> Stepper<D> {
             point_loads: Vec::new(),
             wall_normal: Vec::new(),
             pressure_points: Vec::new(),
+            plane_contacts: Vec::new(),
         }
     }
 
@@ -532,7 +535,25 @@ impl<const D: usize> Stepper<D> {
         if let Some(walls) = &model.side_walls {
             walls.normal_forces(mesh, particles, &self.located, &mut self.wall_normal);
         }
+        self.plane_contacts.clear();
+        for (p, (plane, nodes)) in model.planes.iter().enumerate() {
+            for &n in nodes {
+                if self.nodal.active[n as usize] && (0..D).any(|c| system.dofs.get(n, c) != crate::linalg::NONE) {
+                    self.plane_contacts.push((n, p as u16));
+                    // The node starts the step without normal motion, as a side's slip node does
+                    // (else Newmark would reflect the projected normal velocity every step).
+                    let k = &plane.normal;
+                    for field in [&mut self.nodal.v[n as usize], &mut self.nodal.a[n as usize]] {
+                        let along: f64 = (0..D).map(|c| field[c] * k[c]).sum();
+                        for c in 0..D {
+                            field[c] -= along * k[c];
+                        }
+                    }
+                }
+            }
+        }
         let follower = !self.pressure_points.is_empty();
+
         let symmetric = !mixed && !follower && model.materials.iter().all(|m| m.law.symmetric_tangent());
         let input = NewtonInput {
             asm: AssemblyInput {
@@ -564,6 +585,7 @@ impl<const D: usize> Stepper<D> {
             }),
             walls: model.side_walls.map(|w| (&self.wall_normal[..], w.mu, &system.dofs)),
             pressures: follower.then_some((&self.pressure_points[..], &system.dofs)),
+            planes: (!self.plane_contacts.is_empty()).then_some((&model.planes[..], &self.plane_contacts[..], &system.dofs)),
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {

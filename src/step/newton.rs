@@ -44,6 +44,7 @@ use super::time_scheme::Integrator;
 use crate::linalg::{DofMap, LinearSolver, NONE, Pattern, SystemMatrix};
 use crate::model::FrictionNode;
 use crate::model::friction::{resistance, resistance_jacobian};
+use crate::model::plane::{PENALTY, Plane};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -88,6 +89,9 @@ pub struct NewtonInput<'a, const D: usize> {
     /// Follower pressures: the loaded points with their w_p and the equation numbering (see
     /// [`super::pressure`]), if any.
     pub pressures: Option<(&'a [(u32, [f64; D])], &'a DofMap)>,
+    /// Rigid planes: the model's planes, the step's contact nodes (node, plane) and the
+    /// equation numbering (see [`crate::model::plane`]), if any.
+    pub planes: Option<(&'a [(Plane<D>, Vec<u32>)], &'a [(u32, u16)], &'a DofMap)>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -118,6 +122,8 @@ pub struct NewtonWork {
     delta: Vec<f64>,
     /// The follower pressures' nodal forces at the iterate, per equation.
     follow: Vec<f64>,
+    /// The planes' penalty of each contact node of the step, from its first tangent.
+    plane_k: Vec<f64>,
 }
 
 /// Iterate from the current `du`, `pi` (all mesh nodes) to convergence.
@@ -208,6 +214,9 @@ pub fn solve<const D: usize>(
         }
         if let Some(walls) = inp.walls {
             res = add_wall_friction(inp, walls, du, tangent, work, res);
+        }
+        if let Some(planes) = inp.planes {
+            res = add_planes(inp, planes, du, tangent, it == 0 && tangent, work, res);
         }
         rep.assemble_s += t0.elapsed().as_secs_f64();
         let res = res.sqrt();
@@ -340,6 +349,53 @@ fn add_wall_friction<const D: usize>(
                     }
                     let at = inp.pattern.find(g, col).expect("a node's components are coupled");
                     work.values[at] += jacobian[c][k] * dv[k];
+                }
+            }
+        }
+    }
+    res2.max(0.0)
+}
+
+/// Add the slip planes' penalty (crate::model::plane) to the residual of their nodes and, with
+/// `tangent`, its block to the tangent; `first` (the step's first tangent) sets each node's
+/// penalty from its diagonal. Returns the updated squared residual norm `res2`.
+fn add_planes<const D: usize>(
+    inp: &NewtonInput<'_, D>,
+    (planes, contacts, dofs): (&[(Plane<D>, Vec<u32>)], &[(u32, u16)], &DofMap),
+    du: &[[f64; D]],
+    tangent: bool,
+    first: bool,
+    work: &mut NewtonWork,
+    mut res2: f64,
+) -> f64 {
+    if first {
+        work.plane_k.clear();
+        for &(n, _) in contacts {
+            let diag = (0..D)
+                .map(|c| dofs.get(n, c))
+                .filter(|&g| g != NONE)
+                .map(|g| work.values[inp.pattern.diag[g as usize] as usize])
+                .fold(0.0, f64::max);
+            work.plane_k.push(PENALTY * diag);
+        }
+    }
+    for (&(n, p), &k) in contacts.iter().zip(&work.plane_k) {
+        let (r, j) = planes[p as usize].0.response(k, &du[n as usize]);
+        for c in 0..D {
+            let g = dofs.get(n, c);
+            if g == NONE {
+                continue;
+            }
+            res2 -= work.r[g as usize] * work.r[g as usize];
+            work.r[g as usize] += r[c];
+            res2 += work.r[g as usize] * work.r[g as usize];
+            if tangent {
+                for m in 0..D {
+                    let col = dofs.get(n, m);
+                    if col != NONE {
+                        let at = inp.pattern.find(g, col).expect("a node's components are coupled");
+                        work.values[at] += j[c][m];
+                    }
                 }
             }
         }

@@ -1,0 +1,100 @@
+//! Rigid slip planes of any orientation: a floor inclined at any angle, a smooth wall that is
+//! not a grid side. Each plane is a point x₀ and a unit normal n pointing from the wall into the
+//! material; the grid nodes on or behind it, (x_I − x₀)·n ≤ 0, are its nodes (those the
+//! material's elements share with the wall, as a grid side's nodes are a side's). Like a side's
+//! `slip`, a plane holds its nodes' normal motion both ways and leaves them free along it:
+//! n·Δu_I = 0.
+//!
+//! The condition is a penalty on the step's increment: the residual
+//! (r = f_int − f_ext − f_wall + inertia) of a plane's node gains Δr = k (n·Δu_I) n, and the
+//! tangent k n nᵀ — one symmetric block per node, so the solver and the line search stay as
+//! they were. The penalty k is [`PENALTY`] × the node's largest diagonal entry of the step's
+//! first tangent (inertia and stiffness: it scales with both), so that the normal motion left
+//! is ~1e-6 of the node's free motion per step. (A grid side's components are removed from the
+//! equations instead; an inclined plane would need each node's components rotated to its
+//! normal, which the penalty avoids.)
+//!
+//! Coulomb friction on planes is not offered: three variants were tried on a block on a 20°
+//! plane — a friction regularised in the velocity as on the grid's sides (with the normal force
+//! from the penalty, held or differentiated; unilateral or not) and an elastic-slip return map
+//! on the increment — and Newton cycled between the nodes' stick and slip states, cutting the
+//! step to 3e-5 s at μ = 0.5 (sticking) and 27 times over 0.3 s at μ = 0.2 (sliding, where the
+//! kinetic energy was within 1.2 % of the rigid block's).
+
+use crate::grid::Mesh;
+
+/// The penalty k relative to a node's largest tangent diagonal entry.
+pub const PENALTY: f64 = 1e6;
+
+/// A rigid slip plane: a point on it and the unit normal into the material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plane<const D: usize> {
+    pub point: [f64; D],
+    pub normal: [f64; D],
+}
+
+impl<const D: usize> Plane<D> {
+    /// The mesh nodes on or behind the plane, in increasing id.
+    pub fn contact_nodes(&self, mesh: &Mesh<D>) -> Vec<u32> {
+        let scale = mesh.characteristic_size();
+        (0..mesh.n_nodes())
+            .filter(|&i| {
+                let x = mesh.nodes[i];
+                let d: f64 = (0..D).map(|k| (x[k] - self.point[k]) * self.normal[k]).sum();
+                d <= 1e-9 * scale
+            })
+            .map(|i| i as u32)
+            .collect()
+    }
+
+    /// The residual's gain k (n·Δu) n at a plane's node and its derivative k n nᵀ, for penalty
+    /// `k` and increment `du`.
+    pub fn response(&self, k: f64, du: &[f64; D]) -> ([f64; D], [[f64; D]; D]) {
+        let n = &self.normal;
+        let g: f64 = (0..D).map(|c| n[c] * du[c]).sum();
+        (std::array::from_fn(|c| k * g * n[c]), std::array::from_fn(|c| std::array::from_fn(|m| k * n[c] * n[m])))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plane_resists_normal_motion_only_and_is_differentiated_right() {
+        let t = 30f64.to_radians();
+        let plane = Plane::<2> { point: [0.0, 0.0], normal: [-t.sin(), t.cos()] };
+        let k = 1e5;
+        // Along the plane: no force; into it or away: k g n.
+        let (r, _) = plane.response(k, &[t.cos(), t.sin()]);
+        assert!(r.iter().all(|v| v.abs() < 1e-10 * k), "{r:?}");
+        let du = [3e-4, -2e-4];
+        let (r, j) = plane.response(k, &du);
+        let g = du[0] * plane.normal[0] + du[1] * plane.normal[1];
+        for c in 0..2 {
+            assert!((r[c] - k * g * plane.normal[c]).abs() < 1e-12 * k);
+            // Linear in Δu: the residual is the tangent times the increment.
+            assert!((r[c] - (j[c][0] * du[0] + j[c][1] * du[1])).abs() < 1e-12 * k);
+        }
+        // The nodes on or behind a plane y = 0.25 + 0.5 x (normal up and back) on a unit grid of
+        // 0.25 m cells: at x = 0 those at y ≤ 0.25, at x = 1 every one up to y = 0.75.
+        let mesh = talus_grid();
+        let plane = Plane::<2> { point: [0.0, 0.25], normal: [-0.5 / 1.25f64.sqrt(), 1.0 / 1.25f64.sqrt()] };
+        let nodes = plane.contact_nodes(&mesh);
+        for (i, x) in mesh.nodes.iter().enumerate() {
+            let behind = x[1] <= 0.25 + 0.5 * x[0] + 1e-12;
+            assert_eq!(nodes.contains(&(i as u32)), behind, "node {i} at {x:?}");
+        }
+    }
+
+    fn talus_grid() -> Mesh<2> {
+        crate::grid::StructuredGrid {
+            origin: [0.0, 0.0],
+            cell: [0.25, 0.25],
+            cells: [4, 4],
+            kind: crate::grid::ElementKind::Quad4,
+            diagonal: crate::grid::Diagonal::Right,
+        }
+        .build()
+    }
+}
