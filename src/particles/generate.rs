@@ -10,8 +10,8 @@
 //!   the grid each grid cell receives the requested number of points; otherwise the body cells
 //!   are stretched by less than half a cell over the body.
 //! - **Polygon** (2D), with holes: each hole is bridged to the boundary ([`with_holes`]), the
-//!   resulting polygon triangulated by ear clipping, each triangle split into m² similar triangles
-//!   with m = ⌈longest edge / h⌉, and a triangle rule in each.
+//!   resulting polygon triangulated by ear clipping, each triangle split by longest-edge
+//!   bisection until no edge exceeds √2 h ([`bisect`]), and a triangle rule in each.
 //! - **Cylinder** (3D), or a sector θ₀ ≤ θ ≤ θ₁ of one (a quarter for a model with two symmetry
 //!   planes): polar cells (r, θ, z) of about h — n_r = round(R/h) rings, ⌈(θ₁ − θ₀) r/h⌉ sectors
 //!   per ring at its mid-radius (at least 4 for a whole cylinder, 1 for a sector), round(H/h)
@@ -159,9 +159,7 @@ pub fn seed_points<const D: usize>(
             let rule = triangle_rule(count)?;
             let mut out = Vec::new();
             for t in triangulate(&with_holes(vertices, holes)?)? {
-                let longest = (0..3).map(|i| dist(t[i], t[(i + 1) % 3])).fold(0.0, f64::max);
-                let m = ((longest / h).ceil() as usize).max(1);
-                for sub in subdivide(&t, m) {
+                for sub in bisect(t, std::f64::consts::SQRT_2 * h) {
                     triangle_points(&sub, &rule, &mut out);
                 }
             }
@@ -246,20 +244,24 @@ fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
-/// Split a triangle into m² similar triangles.
-fn subdivide(t: &[[f64; 2]; 3], m: usize) -> Vec<[[f64; 2]; 3]> {
-    let p = |i: usize, j: usize| {
-        let (a, b) = (i as f64 / m as f64, j as f64 / m as f64);
-        [0, 1].map(|c| t[0][c] + a * (t[1][c] - t[0][c]) + b * (t[2][c] - t[0][c]))
-    };
-    let mut out = Vec::with_capacity(m * m);
-    for j in 0..m {
-        for i in 0..m - j {
-            out.push([p(i, j), p(i + 1, j), p(i, j + 1)]);
-            if i + j + 2 <= m {
-                out.push([p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)]);
-            }
+/// Split a triangle by longest-edge bisection until no edge is longer than `longest` (√2 h:
+/// a grid cell's half, the right triangle of legs h, is left whole). Each split halves the area
+/// and the angles stay bounded below by half the smallest of the original (Rosenberg & Stenger
+/// 1975), so a sliver of ear clipping becomes ~ its area / h² pieces, not (its length / h)² as a
+/// split into similar triangles makes it. Depth first, the first half first: a fixed order.
+fn bisect(t: [[f64; 2]; 3], longest: f64) -> Vec<[[f64; 2]; 3]> {
+    let mut out = Vec::new();
+    let mut stack = vec![t];
+    while let Some(t) = stack.pop() {
+        let (i, l) = (0..3).map(|i| (i, dist(t[i], t[(i + 1) % 3]))).fold((0, 0.0), |a, b| if b.1 > a.1 + 1e-12 * b.1 { b } else { a });
+        if l <= longest * (1.0 + 1e-12) {
+            out.push(t);
+            continue;
         }
+        let (a, b, c) = (t[i], t[(i + 1) % 3], t[(i + 2) % 3]);
+        let m = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        stack.push([m, b, c]);
+        stack.push([a, m, c]);
     }
     out
 }
