@@ -333,27 +333,41 @@ fn add_wall_friction<const D: usize>(
         }
         let (force, _) = resistance(mu, force_n, v);
         let jacobian = resistance_jacobian(mu, force_n, v);
-        for c in 0..D {
-            let g = dofs.get(n as u32, c);
-            if g == NONE {
-                continue;
-            }
-            res2 -= work.r[g as usize] * work.r[g as usize];
-            work.r[g as usize] += force[c];
-            res2 += work.r[g as usize] * work.r[g as usize];
-            if tangent {
-                for k in 0..D {
-                    let col = dofs.get(n as u32, k);
-                    if col == NONE {
-                        continue;
-                    }
-                    let at = inp.pattern.find(g, col).expect("a node's components are coupled");
-                    work.values[at] += jacobian[c][k] * dv[k];
-                }
+        let block = std::array::from_fn(|c| std::array::from_fn(|k| jacobian[c][k] * dv[k]));
+        res2 = add_node_block(inp, dofs, n as u32, &force, tangent.then_some(&block), work, res2);
+    }
+    res2.max(0.0)
+}
+
+/// Add `r` to the residual of node `n`'s free components and, if given, the D × D block `j`
+/// (∂r_c/∂Δu_k) to the tangent; returns the updated squared residual norm `res2`.
+fn add_node_block<const D: usize>(
+    inp: &NewtonInput<'_, D>,
+    dofs: &DofMap,
+    n: u32,
+    r: &[f64; D],
+    j: Option<&[[f64; D]; D]>,
+    work: &mut NewtonWork,
+    mut res2: f64,
+) -> f64 {
+    for c in 0..D {
+        let g = dofs.get(n, c);
+        if g == NONE {
+            continue;
+        }
+        res2 -= work.r[g as usize] * work.r[g as usize];
+        work.r[g as usize] += r[c];
+        res2 += work.r[g as usize] * work.r[g as usize];
+        let Some(j) = j else { continue };
+        for k in 0..D {
+            let col = dofs.get(n, k);
+            if col != NONE {
+                let at = inp.pattern.find(g, col).expect("a node's components are coupled");
+                work.values[at] += j[c][k];
             }
         }
     }
-    res2.max(0.0)
+    res2
 }
 
 /// Add the slip planes' penalty (crate::model::plane) to the residual of their nodes and, with
@@ -379,26 +393,10 @@ fn add_planes<const D: usize>(
             work.plane_k.push(PENALTY * diag);
         }
     }
-    for (&(n, p), &k) in contacts.iter().zip(&work.plane_k) {
+    for (i, &(n, p)) in contacts.iter().enumerate() {
+        let k = work.plane_k[i];
         let (r, j) = planes[p as usize].0.response(k, &du[n as usize]);
-        for c in 0..D {
-            let g = dofs.get(n, c);
-            if g == NONE {
-                continue;
-            }
-            res2 -= work.r[g as usize] * work.r[g as usize];
-            work.r[g as usize] += r[c];
-            res2 += work.r[g as usize] * work.r[g as usize];
-            if tangent {
-                for m in 0..D {
-                    let col = dofs.get(n, m);
-                    if col != NONE {
-                        let at = inp.pattern.find(g, col).expect("a node's components are coupled");
-                        work.values[at] += j[c][m];
-                    }
-                }
-            }
-        }
+        res2 = add_node_block(inp, dofs, n, &r, tangent.then_some(&j), work, res2);
     }
     res2.max(0.0)
 }
