@@ -11,8 +11,9 @@ fn an_undrained_slope_fails_at_its_factor_of_safety() {
     // Mixed u-p quadrilaterals of H/10, the case as shipped. F is read at the knee of the
     // load–displacement curve as scripts/slope_study.sh reads it: the factor ending the first
     // load step over which the largest displacement grows 20× faster with the factor than over
-    // the first, elastic one. The study measures it 1.48 on H/10 and 1.46 on H/20 (+2.2%, +0.8%):
-    // first-order convergence from above, so the tolerance is the H/10 error with a margin, 5%.
+    // the first, elastic one. The study measures it 1.46 on H/10 and on H/20 (+0.8%; the toe
+    // circle of λ = 2: 2.10, 2.05, +3.3%, +0.9%), converging from above, so the tolerance is the
+    // coarse meshes' largest error with a margin, 5%.
     // And the slope must collapse (no equilibrium found) within 10% beyond its knee.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/slope_undrained.toml");
     let case = Case::load(&path, &[]).unwrap();
