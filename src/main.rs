@@ -438,19 +438,17 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     let (mut dead, mut follow) = (b.model.surface_loads.iter(), b.model.pressures.iter());
     let unit = if D == 2 { "N/m" } else { "N" };
     for spec in &case.spec.loads.surface {
-        let part = match (&spec.side, &spec.min, &spec.max) {
-            (Some(side), _, _) => format!("{side} face of {}", spec.body),
-            (None, None, None) => match &spec.group {
-                Some(g) => format!("faces {g:?} of {}", spec.body),
-                None => format!("boundary of {}", spec.body),
-            },
-            _ => format!(
-                "boundary of {} within {:?} … {:?}",
-                spec.body,
-                spec.min.as_deref().unwrap_or(&[]),
-                spec.max.as_deref().unwrap_or(&[])
-            ),
+        let mut part = match (&spec.side, &spec.group) {
+            (Some(side), _) => format!("{side} face of {}", spec.body),
+            (None, Some(g)) => format!("faces {g:?} of {}", spec.body),
+            (None, None) => format!("boundary of {}", spec.body),
         };
+        match (&spec.min, &spec.max) {
+            (Some(lo), Some(hi)) => part += &format!(" within {lo:?} … {hi:?}"),
+            (Some(lo), None) => part += &format!(" from {lo:?}"),
+            (None, Some(hi)) => part += &format!(" up to {hi:?}"),
+            (None, None) => {}
+        }
         let (points, what, factor) = if spec.pressure.is_some() {
             let Some(l) = follow.next() else { break };
             let p = l.pressure;
