@@ -553,7 +553,6 @@ impl<const D: usize> Stepper<D> {
             }
         }
         let follower = !self.pressure_points.is_empty();
-
         let symmetric = !mixed && !follower && model.materials.iter().all(|m| m.law.symmetric_tangent());
         let input = NewtonInput {
             asm: AssemblyInput {
