@@ -264,6 +264,13 @@ fn row<const D: usize>(run: &Run<D>, e0: &Energies, since: (u64, u64), wall: f64
             values.push(forces.get(b).map_or(0.0, |f| f[k]));
         }
     }
+    let planes = sim.stepper.plane_forces();
+    for p in 0..sim.model.planes.len() {
+        for k in 0..D {
+            columns.push(format!("plane{}_force_{}", p + 1, crate::math::dim::AXES[k]));
+            values.push(planes.get(p).map_or(0.0, |f| f[k]));
+        }
+    }
     if !sim.model.gravity_factor.is_constant() {
         columns.push("gravity_factor".into());
         values.push(sim.model.gravity_factor.at(sim.time));

@@ -152,3 +152,33 @@ fn a_plane_along_the_floor_is_the_floor_s_slip_in_2d_and_3d() {
     check::<2>();
     check::<3>();
 }
+
+#[test]
+fn two_planes_carry_a_resting_block_s_weight_by_their_normals() {
+    // The 20° block of `incline` stopped by a second plane across the slope at its upper end
+    // (normal down the slope), one quasi-static step under its weight. Each plane's force on
+    // the material lies along its own normal and together they balance the weight (global
+    // equilibrium, Newton to 1e-10), so the force of the block on the incline is m g cos θ
+    // along −n and on the stop m g sin θ along the slope, to 1e-8 of m g.
+    let th = 20f64.to_radians();
+    let (n, t) = ([th.sin(), th.cos()], [th.cos(), -th.sin()]);
+    let stop = format!(
+        "[[boundary.planes]]\npoint = [{:.15}, {:.15}]\nnormal = [{:.15}, {:.15}]\n\n[materials.rubber]",
+        0.2 * t[0],
+        0.9 + 0.2 * t[1],
+        t[0],
+        t[1]
+    );
+    let text = incline(20.0, 0.05)
+        .replacen("[materials.rubber]", &stop, 1)
+        .replace("dt = 1e-3\nend_time = 0.3", "time_scheme = \"quasi_static\"\ndt = 1.0\nend_time = 1.0\nrel_tol = 1e-10");
+    let mut sim = simulation::<2>(&text);
+    sim.advance_to(1.0, &mut ()).unwrap();
+    let weight = sim.particles.total_mass() * 9.81;
+    let f = sim.stepper.plane_forces();
+    eprintln!("incline {:?}, stop {:?}, weight {weight:.4} N/m", f[0], f[1]);
+    for k in 0..2 {
+        assert!((f[0][k] + weight * th.cos() * n[k]).abs() < 1e-8 * weight, "incline: {:?}", f[0]);
+        assert!((f[1][k] - weight * th.sin() * t[k]).abs() < 1e-8 * weight, "stop: {:?}", f[1]);
+    }
+}

@@ -330,6 +330,8 @@ pub struct Stepper<const D: usize> {
     pressure_points: Vec<(u32, [f64; D])>,
     /// Contact nodes of rigid planes in the current step: (node, plane) with a free component.
     plane_contacts: Vec<(u32, u16)>,
+    /// Force of the material on each plane after the last step.
+    plane_forces: Vec<[f64; D]>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -359,6 +361,7 @@ impl<const D: usize> Stepper<D> {
             wall_normal: Vec::new(),
             pressure_points: Vec::new(),
             plane_contacts: Vec::new(),
+            plane_forces: Vec::new(),
         }
     }
 
@@ -424,6 +427,11 @@ impl<const D: usize> Stepper<D> {
     /// before the first).
     pub fn body_forces(&self) -> &[[f64; D]] {
         &self.body_forces
+    }
+
+    /// The force of the material on each slip plane after the last step (N/m in 2D, N in 3D).
+    pub fn plane_forces(&self) -> &[[f64; D]] {
+        &self.plane_forces
     }
 
     /// Nodal pressure (Kirchhoff mean stress) of the last converged step.
@@ -612,6 +620,18 @@ impl<const D: usize> Stepper<D> {
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;
 
+        if !model.planes.is_empty() {
+            // The force of the material on each plane, Σ k (n·Δu) n over its nodes: the
+            // residual's gain, minus the plane's force on the material ([`crate::model::plane`]).
+            self.plane_forces.clear();
+            self.plane_forces.resize(model.planes.len(), [0.0; D]);
+            for (&(n, p), &k) in self.plane_contacts.iter().zip(self.work.plane_penalties()) {
+                let (r, _) = model.planes[p as usize].0.response(k, &self.du[n as usize]);
+                for c in 0..D {
+                    self.plane_forces[p as usize][c] += r[c];
+                }
+            }
+        }
         if !model.rigid.is_empty() {
             self.body_forces =
                 body_forces(&input.asm, model, cons, &self.nodal, &self.du, &self.pi, &self.pressure_points, &mut self.nodal_internal);

@@ -126,6 +126,13 @@ pub struct NewtonWork {
     plane_k: Vec<f64>,
 }
 
+impl NewtonWork {
+    /// The penalty of each plane contact node of the last solve, in the order of its contacts.
+    pub fn plane_penalties(&self) -> &[f64] {
+        &self.plane_k
+    }
+}
+
 /// Iterate from the current `du`, `pi` (all mesh nodes) to convergence.
 pub fn solve<const D: usize>(
     inp: &NewtonInput<'_, D>,
