@@ -201,13 +201,32 @@ fn meshed_ring(h: f64, file: &str, p: f64) -> String {
     format!("{}{body}{}", &polygon[..start], &polygon[end..]).replace("max = [0.5, 0.5]\npressure", "group = \"bore\"\npressure")
 }
 
-/// Volume-weighted RMS error of the points' radial displacement against Lamé's plane-strain
-/// u(r) = (1 + ν)/E [(1 − 2ν) A r + B / r], A = p a²/(b² − a²), B = p a² b²/(b² − a²), after one
-/// quasi-static step of a case built from `text` (read as if it lay in tests/data).
-fn lame_error(text: &str, (a, b, p): (f64, f64, f64)) -> (f64, usize) {
+/// Lamé's plane-strain radial displacement of a thick cylinder a ≤ r ≤ b under an inner
+/// pressure p (E = 1 MPa, ν = 0.3): u(r) = (1 + ν)/E [(1 − 2ν) A r + B / r], A = p a²/(b² − a²),
+/// B = p a² b²/(b² − a²).
+fn lame(a: f64, b: f64, p: f64) -> impl Fn(f64) -> f64 {
     let (e, nu) = (1e6, 0.3);
     let (ca, cb) = (p * a * a / (b * b - a * a), p * a * a * b * b / (b * b - a * a));
-    let exact = |r: f64| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r);
+    move |r| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r)
+}
+
+/// The volume-weighted RMS error of the points' radial displacement (about the z axis) against
+/// `exact`.
+fn radial_rms<const D: usize>(ps: &talus::particles::Particles<D>, exact: &dyn Fn(f64) -> f64) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..ps.len() {
+        let x0: [f64; D] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
+        let r = x0[0].hypot(x0[1]);
+        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
+        num += ps.volume0[i] * (ur - exact(r)).powi(2);
+        den += ps.volume0[i] * exact(r).powi(2);
+    }
+    (num / den).sqrt()
+}
+
+/// The RMS radial error against [`lame`] after one quasi-static step of a case built from
+/// `text` (read as if it lay in tests/data), and the number of points.
+fn lame_error(text: &str, (a, b, p): (f64, f64, f64)) -> (f64, usize) {
     let case = talus::case::Case::from_str(text, std::path::Path::new("tests/data/ring.toml"), &[]).unwrap();
     let built = talus::case::build::<2>(&case).unwrap_or_else(|e| panic!("{e}"));
     let total: f64 = built.model.pressures[0].areas.iter().map(|(_, v)| v[0]).sum();
@@ -215,16 +234,7 @@ fn lame_error(text: &str, (a, b, p): (f64, f64, f64)) -> (f64, usize) {
     assert!((total + a).abs() < 1e-12, "the bore's area vector {total}");
     let mut sim = talus::simulation::Simulation::new(built.model, built.particles, built.settings, built.control.step_control());
     sim.advance_to(1.0, &mut ()).unwrap();
-    let ps = &sim.particles;
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..ps.len() {
-        let x0: [f64; 2] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
-        let r = x0[0].hypot(x0[1]);
-        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-        num += ps.volume0[i] * (ur - exact(r)).powi(2);
-        den += ps.volume0[i] * exact(r).powi(2);
-    }
-    ((num / den).sqrt(), ps.len())
+    (radial_rms(&sim.particles, &lame(a, b, p)), sim.particles.len())
 }
 
 #[test]
@@ -314,8 +324,7 @@ rel_tol = 1e-10
     let mut load = [0.0; 2];
     for &(p, a) in &sim.model.pressures[0].areas {
         let f = &ps.f[p as usize];
-        // cof F (2 × 2 block) · A.
-        let cof = [[f[(1, 1)], -f[(1, 0)]], [-f[(0, 1)], f[(0, 0)]]];
+        let cof = talus::math::dim::cofactor(&[[f[(0, 0)], f[(0, 1)]], [f[(1, 0)], f[(1, 1)]]]);
         for i in 0..2 {
             load[i] -= 1e5 * (cof[i][0] * a[0] + cof[i][1] * a[1]);
         }
@@ -385,22 +394,12 @@ rel_tol = 1e-10
         assert!((sum[k] + a * depth).abs() < 1e-12, "Σ N dA = {sum:?}");
     }
     assert!(sum[2].abs() < 1e-12, "Σ N dA = {sum:?}");
-    let (e, nu) = (1e6, 0.3);
-    let (ca, cb) = (p * a * a / (b * b - a * a), p * a * a * b * b / (b * b - a * a));
-    let exact = |r: f64| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r);
+    let exact = lame(a, b, p);
     let mut sim = talus::simulation::Simulation::new(built.model, built.particles, built.settings, built.control.step_control());
     sim.advance_to(1.0, &mut ()).unwrap();
     let ps = &sim.particles;
-    let (mut num, mut den, mut uz) = (0.0, 0.0, 0.0f64);
-    for i in 0..ps.len() {
-        let x0: [f64; 3] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
-        let r = x0[0].hypot(x0[1]);
-        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-        num += ps.volume0[i] * (ur - exact(r)).powi(2);
-        den += ps.volume0[i] * exact(r).powi(2);
-        uz = uz.max(ps.u[i][2].abs());
-    }
-    let err = (num / den).sqrt();
+    let err = radial_rms(ps, &exact);
+    let uz = ps.u.iter().map(|u| u[2].abs()).fold(0.0, f64::max);
     eprintln!("3D ring: {} points, RMS radial displacement error {err:.4e}, max |u_z| {uz:.2e}", ps.len());
     assert!(err < 0.03 && uz < 1e-2 * exact(a), "error {err}, u_z {uz}");
 }

@@ -47,6 +47,14 @@ impl<const D: usize> Plane<D> {
             .collect()
     }
 
+    /// `v` less its component along the normal.
+    pub fn tangential(&self, v: &mut [f64; D]) {
+        let along: f64 = (0..D).map(|c| v[c] * self.normal[c]).sum();
+        for c in 0..D {
+            v[c] -= along * self.normal[c];
+        }
+    }
+
     /// The residual's gain k (n·Δu) n at a plane's node and its derivative k n nᵀ, for penalty
     /// `k` and increment `du`.
     pub fn response(&self, k: f64, du: &[f64; D]) -> ([f64; D], [[f64; D]; D]) {

@@ -550,13 +550,8 @@ impl<const D: usize> Stepper<D> {
                     self.plane_contacts.push((n, p as u16));
                     // The node starts the step without normal motion, as a side's slip node does
                     // (else Newmark would reflect the projected normal velocity every step).
-                    let k = &plane.normal;
-                    for field in [&mut self.nodal.v[n as usize], &mut self.nodal.a[n as usize]] {
-                        let along: f64 = (0..D).map(|c| field[c] * k[c]).sum();
-                        for c in 0..D {
-                            field[c] -= along * k[c];
-                        }
-                    }
+                    plane.tangential(&mut self.nodal.v[n as usize]);
+                    plane.tangential(&mut self.nodal.a[n as usize]);
                 }
             }
         }
