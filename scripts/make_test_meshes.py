@@ -1,4 +1,5 @@
-"""Write the Gmsh meshes under tests/data/ that tests/gmsh_bodies.rs reads.
+"""Write the Gmsh meshes under tests/data/ that tests/gmsh_bodies.rs, tests/surface_pressure.rs and
+tests/unstructured_grid.rs read.
 
 Run with the gmsh Python wheel (pip install gmsh; 4.15.2 wrote the committed files):
     python3 scripts/make_test_meshes.py
@@ -96,6 +97,29 @@ def quarter_ring(name, size, depth=None):
     gmsh.finalize()
 
 
+def column_grid(name, size):
+    """An unstructured background grid of the box [0, 0.25] x [0, 1.25] m (tests/unstructured_grid.rs):
+    the physical surfaces "soil" (y < 1 m) and "air" above it, meshed together (the line y = 1
+    shared), elements of about `size`; its base y = 0 the named physical curve "base"."""
+    gmsh.initialize()
+    gmsh.option.setNumber("General.Terminal", 0)
+    gmsh.model.add(name)
+    occ = gmsh.model.occ
+    soil = occ.addRectangle(0, 0, 0, 0.25, 1.0)
+    air = occ.addRectangle(0, 1.0, 0, 0.25, 0.25)
+    occ.fragment([(2, soil)], [(2, air)])
+    occ.synchronize()
+    gmsh.model.addPhysicalGroup(2, [soil], name="soil")
+    gmsh.model.addPhysicalGroup(2, [air], name="air")
+    base = [t for d, t in gmsh.model.getEntities(1) if abs(occ.getCenterOfMass(d, t)[1]) < 1e-9]
+    gmsh.model.addPhysicalGroup(1, base, name="base")
+    gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+    gmsh.model.mesh.generate(2)
+    gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+    gmsh.write(os.path.join(OUT, name + ".msh"))
+    gmsh.finalize()
+
+
 os.makedirs(OUT, exist_ok=True)
 layered("layers_tri")
 layered("layers_quad", quads=True)
@@ -106,3 +130,6 @@ slope3d("block_hex", hexes=True)
 quarter_ring("ring_tri", 0.05)
 quarter_ring("ring_tri_fine", 0.025)
 quarter_ring("ring_tet", 0.1, depth=0.2)
+column_grid("column_grid_coarse", 0.0625)
+column_grid("column_grid", 0.03125)
+column_grid("column_grid_fine", 0.015625)

@@ -45,11 +45,13 @@ impl CellKind {
     }
 }
 
-/// An element: its kind, node coordinates and physical group tag (None: in no group).
+/// An element: its kind, node coordinates, the nodes' Gmsh tags (what elements that share a
+/// node share) and physical group tag (None: in no group).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
     pub kind: CellKind,
     pub nodes: Vec<[f64; 3]>,
+    pub tags: Vec<u64>,
     pub group: Option<i32>,
 }
 
@@ -147,13 +149,12 @@ pub fn parse(bytes: &[u8], dim: usize) -> Result<GmshMesh, String> {
         };
         let group = group_of.get(&(block.entity_dim, block.entity_tag)).copied();
         for e in &block.elements {
-            let nodes = e
-                .nodes
+            let tags: Vec<u64> = e.nodes.iter().take(kind.nodes()).copied().collect();
+            let nodes = tags
                 .iter()
-                .take(kind.nodes())
                 .map(|t| at.get(t).copied().ok_or_else(|| format!("element {} names node {t}, which $Nodes does not hold", e.element_tag)))
                 .collect::<Result<Vec<_>, _>>()?;
-            mesh.cells.push(Cell { kind, nodes, group });
+            mesh.cells.push(Cell { kind, nodes, tags, group });
         }
     }
     Ok(mesh)
@@ -255,7 +256,9 @@ $Elements\n2 3 1 3\n2 1 2 2\n1 1 2 3\n2 1 3 4\n2 2 3 1\n3 2 10 20 3\n$EndElement
         assert_eq!(m.cells.len(), 3);
         assert_eq!(m.cells[0].kind, CellKind::Triangle);
         assert_eq!(m.cells[0].nodes, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
+        assert_eq!(m.cells[0].tags, vec![1, 2, 3]);
         assert_eq!(m.cells[2].kind, CellKind::Quad);
+        assert_eq!(m.cells[2].tags, vec![10, 20, 3, 4]);
         assert_eq!(m.cells[2].nodes, vec![[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [1.0, 1.0, 0.0]]);
         assert_eq!(m.groups(2), vec![(1, Some("soil".to_string())), (2, None)]);
         assert!(parse(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", 2).is_err());

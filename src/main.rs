@@ -390,11 +390,12 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     let mass_unit = if D == 2 { "kg/m" } else { "kg" };
     println!("{}: ok ({})", case.file(), if D == 2 { "2D, plane strain" } else { "3D" });
     println!(
-        "  grid       {} nodes, {} {} elements of {} m",
+        "  grid       {} nodes, {} {} elements {} {} m",
         thousands(m.n_nodes()),
         thousands(m.n_elements()),
         m.kind.name(),
-        case.spec.grid.cell_size
+        if m.structured.is_some() { "of" } else { "(unstructured) of characteristic size" },
+        b.cell_size
     );
     let bd = &case.spec.boundary;
     let mut sides = vec![("left", bd.left), ("right", bd.right), ("bottom", bd.bottom), ("top", bd.top)];
@@ -407,14 +408,17 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         other => talus::case::spelt(other),
     };
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
-    for (plane, nodes) in &b.model.planes {
+    for surface in &b.model.slip {
         let v = |x: &[f64; D]| x.iter().map(|c| format!("{c:.4}")).collect::<Vec<_>>().join(", ");
-        println!(
-            "  plane      slip, through ({}), normal ({}), {} grid nodes on or behind it",
-            v(&plane.point),
-            v(&plane.normal),
-            nodes.len()
-        );
+        match &surface.plane {
+            Some(plane) => println!(
+                "  plane      slip, through ({}), normal ({}), {} grid nodes on or behind it",
+                v(&plane.point),
+                v(&plane.normal),
+                surface.nodes.len()
+            ),
+            None => println!("  group      {}: slip along its curved faces, {} grid nodes", surface.name, surface.nodes.len()),
+        }
     }
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };
     println!("  gravity    ({}) m/s²{ramp}", b.model.gravity.iter().map(|g| format!("{g}")).collect::<Vec<_>>().join(", "));
@@ -491,7 +495,7 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     // Points per grid element of each body, from its exact volume: a mesh body is not subdivided,
     // so a mesh coarser than the grid leaves elements with no point.
     let cell = b.model.mesh.kind.elements_per_cell() as f64;
-    let h = case.spec.grid.cell_size;
+    let h = b.cell_size;
     for (i, name) in b.body_names.iter().enumerate() {
         let (n, v) = (0..b.particles.len())
             .filter(|&p| b.particles.body[p] as usize == i)

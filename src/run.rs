@@ -265,9 +265,9 @@ fn row<const D: usize>(run: &Run<D>, e0: &Energies, since: (u64, u64), wall: f64
         }
     }
     let planes = sim.stepper.plane_forces();
-    for p in 0..sim.model.planes.len() {
+    for (p, surface) in sim.model.slip.iter().enumerate() {
         for k in 0..D {
-            columns.push(format!("plane{}_force_{}", p + 1, crate::math::dim::AXES[k]));
+            columns.push(format!("{}_force_{}", surface.name, crate::math::dim::AXES[k]));
             values.push(planes.get(p).map_or(0.0, |f| f[k]));
         }
     }

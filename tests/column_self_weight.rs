@@ -6,52 +6,13 @@
 //!     σ_yy = [K ln λ + ⅔ G λ^(−2/3) (λ² − 1)] / λ.
 
 mod common;
+use common::self_weight::*;
 use common::*;
 use talus::grid::{Diagonal, Domain, ElementKind};
 use talus::material::{ConstitutiveLaw, Law};
 use talus::model::{Model, SideCondition};
 use talus::particles::Particles;
 use talus::step::{StepSettings, Stepper, TimeScheme};
-
-const RHO: f64 = 2000.0;
-const G: f64 = 9.81;
-const H0: f64 = 1.0;
-const W: f64 = 0.25;
-
-fn sigma_yy(k: f64, g: f64, lam: f64) -> f64 {
-    (k * lam.ln() + 2.0 / 3.0 * g * lam.powf(-2.0 / 3.0) * (lam * lam - 1.0)) / lam
-}
-
-/// Stretch at reference height Y (Newton on σ_yy(λ) = −ρ g (H₀ − Y)).
-fn stretch(k: f64, g: f64, y: f64) -> f64 {
-    let target = -RHO * G * (H0 - y);
-    let mut lam = 1.0;
-    for _ in 0..100 {
-        let h = 1e-7;
-        let f = sigma_yy(k, g, lam) - target;
-        let df = (sigma_yy(k, g, lam + h) - sigma_yy(k, g, lam - h)) / (2.0 * h);
-        lam -= f / df;
-        if f.abs() < 1e-12 * RHO * G * H0 {
-            break;
-        }
-    }
-    lam
-}
-
-/// Analytic displacement at reference height Y (Gauss-Legendre, 64 panels of 5 points).
-fn exact_u(k: f64, g: f64, y: f64) -> f64 {
-    let (x, w) = talus::grid::element::quadrature::gauss_legendre(5).unwrap();
-    let panels = 64;
-    let hp = y / panels as f64;
-    let mut s = 0.0;
-    for i in 0..panels {
-        for (xi, wi) in x.iter().zip(&w) {
-            let yy = (i as f64 + 0.5 * (1.0 + xi)) * hp;
-            s += 0.5 * hp * wi * (stretch(k, g, yy) - 1.0);
-        }
-    }
-    s
-}
 
 /// Settle the column; returns the relative error of the top points' displacement.
 fn settle<const D: usize>(n: usize, kind: ElementKind, ppc: usize, scheme: TimeScheme, steps: usize, dt: f64) -> (f64, f64) {

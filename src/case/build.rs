@@ -4,8 +4,8 @@
 
 use super::schema::*;
 use super::{Case, CaseError, footprint};
+use crate::grid::ElementKind;
 use crate::grid::element::quadrature::{HEX_COUNTS, Placement, TRIANGLE_COUNTS};
-use crate::grid::{Domain, ElementKind, Family, StructuredGrid};
 use crate::material::drucker_prager::{DruckerPrager, LinearHardening};
 use crate::material::{Law, Material, MohrCoulomb, MuI, NeoHookean};
 use crate::math::dim::{AXES, side_names};
@@ -67,6 +67,9 @@ pub struct Built<const D: usize> {
     pub snapshots: SnapshotFormat,
     /// Load steps of a gravity stage to solve before the run, if asked.
     pub gravity_stage: Option<usize>,
+    /// The grid's cell size h (m): `grid.cell_size`, or an unstructured mesh's characteristic
+    /// size.
+    pub cell_size: f64,
 }
 
 pub(super) struct Checker<'a> {
@@ -143,16 +146,16 @@ impl Checker<'_> {
         if ok { Ok(()) } else { Err(self.err(key, value, message)) }
     }
 
-    fn positive(&self, key: &str, v: f64) -> Result<(), CaseError> {
+    pub(super) fn positive(&self, key: &str, v: f64) -> Result<(), CaseError> {
         self.require(v.is_finite() && v > 0.0, key, v, "must be a positive number")
     }
 
-    fn finite(&self, key: &str, v: &[f64]) -> Result<(), CaseError> {
+    pub(super) fn finite(&self, key: &str, v: &[f64]) -> Result<(), CaseError> {
         self.require(v.iter().all(|x| x.is_finite()), key, v, "must be finite")
     }
 
     /// A D-vector key: D finite components.
-    fn vector<const D: usize>(&self, key: &str, v: &[f64]) -> Result<[f64; D], CaseError> {
+    pub(super) fn vector<const D: usize>(&self, key: &str, v: &[f64]) -> Result<[f64; D], CaseError> {
         self.require(v.len() == D, key, v, &format!("needs {D} components (the grid is {D}D)"))?;
         self.finite(key, v)?;
         Ok(std::array::from_fn(|k| v[k]))
@@ -200,10 +203,14 @@ fn initial_velocity<const D: usize>(
     Ok(InitialVelocity { uniform, angular, gradient, centre })
 }
 
-/// The dimension of a case: the number of components of `grid.min` (2 or 3).
+/// The dimension of a case: the number of components of `grid.min` (2 or 3), or of the
+/// elements of `grid.mesh`.
 pub fn dimension(case: &Case) -> Result<usize, CaseError> {
     let file = case.file();
     let c = Checker { file: &file };
+    if let Some(file) = &case.spec.grid.mesh {
+        return super::grid::mesh_dimension(&c, case.path.parent().unwrap_or(std::path::Path::new(".")), file);
+    }
     let n = case.spec.grid.min.len();
     c.require(n == 2 || n == 3, "grid.min", &case.spec.grid.min, "needs 2 components (plane strain) or 3 (3D)")?;
     Ok(n)
@@ -217,77 +224,13 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
 
     // Grid.
     let g = &s.grid;
-    let gmin: [f64; D] = c.vector("grid.min", &g.min)?;
-    let gmax: [f64; D] = c.vector("grid.max", &g.max)?;
-    c.positive("grid.cell_size", g.cell_size)?;
-    for k in 0..D {
-        c.require(gmax[k] > gmin[k], "grid.max", &g.max, &format!("must exceed grid.min in {}", AXES[k]))?;
-    }
-    let mut cells = [0usize; D];
-    for k in 0..D {
-        let n = (gmax[k] - gmin[k]) / g.cell_size;
-        c.require(
-            (n - n.round()).abs() < 1e-6 * n.max(1.0) && n.round() >= 1.0,
-            "grid.cell_size",
-            g.cell_size,
-            &format!("does not divide the grid's {} extent {} m ({n:.4} cells)", AXES[k], gmax[k] - gmin[k]),
-        )?;
-        cells[k] = n.round() as usize;
-    }
-    let total_cells = cells.iter().map(|&n| n as f64).product::<f64>();
-    c.require(total_cells <= 5e7, "grid.cell_size", g.cell_size, "gives more than 5e7 cells")?;
-    let family = match g.element {
-        None | Some(ElementName::Triangle) | Some(ElementName::Tetrahedron) => Family::Simplex,
-        Some(ElementName::Quad) | Some(ElementName::Hexahedron) => Family::Cube,
-    };
-    let kind = ElementKind::of(family, D);
-    if let Some(e) = g.element {
-        let dim_of = match e {
-            ElementName::Triangle | ElementName::Quad => 2,
-            _ => 3,
-        };
-        c.require(dim_of == D, "grid.element", e, &format!("is a {dim_of}D element; this grid is {D}D (use {:?})", kind.name()))?;
-    }
-    let diagonal = g.diagonal;
-    let elements = total_cells * kind.elements_per_cell() as f64;
-    let nodes = cells.iter().map(|&n| n as f64 + 1.0).product::<f64>();
-    // (Without the CG scratch: a fixed 80 MB does not decide whether a case fits.)
-    let memory = |points: f64| footprint::bytes(D, nodes, elements, points, false);
-    let fits = |key: &str, value: &dyn std::fmt::Debug, points: f64| -> Result<(), CaseError> {
-        match footprint::available() {
-            Some(free) if memory(points) > free => Err(c.err(
-                key,
-                value,
-                format!(
-                    "needs about {} ({} cells{}), more than the {} this machine has free",
-                    footprint::human(memory(points)),
-                    total_cells,
-                    if points > 0.0 { format!(", up to {points:.3e} points") } else { String::new() },
-                    footprint::human(free)
-                ),
-            )),
-            _ => Ok(()),
-        }
-    };
-    fits("grid.cell_size", &g.cell_size, 0.0)?;
-    let mut mesh = StructuredGrid { origin: gmin, cell: [g.cell_size; D], cells, kind, diagonal }.build();
-    let mut periodic = [false; D];
-    for (i, axis) in s.boundary.periodic.iter().enumerate() {
-        let key = format!("boundary.periodic[{i}]");
-        let k = AXES[..D].iter().position(|a| a == axis);
-        let k = k.ok_or_else(|| c.err(&key, axis, format!("is not an axis of this {D}D grid (one of {:?})", &AXES[..D])))?;
-        c.require(!periodic[k], &key, axis, "is named twice")?;
-        mesh.make_periodic(k).map_err(|m| c.err(&key, axis, m))?;
-        periodic[k] = true;
-    }
-    let domain = match g.basis {
-        BasisName::Linear => None,
-        BasisName::Gimp => Some(Domain::Undeformed),
-        BasisName::Cpgimp => Some(Domain::Deforming),
-    };
-    if let Some(domain) = domain {
-        mesh.use_gimp(domain).map_err(|m| c.err("grid.basis", g.basis, m))?;
-    }
+    let dir = case.path.parent().unwrap_or(std::path::Path::new("."));
+    let super::grid::Grid { mesh, h, lo: gmin, hi: gmax, kind, diagonal, periodic } =
+        super::grid::grid::<D>(&c, g, &s.boundary.periodic, dir)?;
+    let domain = mesh.gimp_domain();
+    let (grid_nodes, grid_elements) = (mesh.n_nodes() as f64, mesh.n_elements() as f64);
+    let fits =
+        |key: &str, value: &dyn std::fmt::Debug, points: f64| super::grid::fits(&c, key, value, D, grid_nodes, grid_elements, points);
 
     // Materials.
     c.require(!s.materials.is_empty(), "materials", "{}", "define at least one material")?;
@@ -413,18 +356,18 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             &pl.normal,
             &format!("needs {D} finite components, not all zero (pointing into the material)"),
         )?;
-        let plane = crate::model::plane::Plane {
+        let plane = crate::model::slip::Plane {
             point: std::array::from_fn(|k| pl.point[k]),
             normal: std::array::from_fn(|k| pl.normal[k] / length),
         };
-        let nodes = plane.contact_nodes(&model.mesh);
+        let surface = plane.surface(&model.mesh, format!("plane{}", i + 1));
         c.require(
-            !nodes.is_empty() && nodes.len() < model.mesh.n_nodes(),
+            !surface.nodes.is_empty() && surface.nodes.len() < model.mesh.n_nodes(),
             &key("point"),
             &pl.point,
             "puts the plane outside the grid (no grid node lies on or behind it, or every one does)",
         )?;
-        model.planes.push((plane, nodes));
+        model.slip.push(surface);
     }
     let condition = |name: &str| match name {
         "left" => b.left,
@@ -441,6 +384,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             c.require(!periodic[k] || cond == SideCondition::Free, &format!("boundary.{side}"), cond, &message)?;
             model.constrain(side, cond).map_err(|m| c.err(format!("boundary.{side}"), cond, m))?;
         }
+    }
+    for (name, &cond) in &b.groups {
+        let key = format!("boundary.groups.{name}");
+        c.require(g.mesh.is_some(), &key, cond, "names a boundary group of an unstructured grid (`grid.mesh`); a box grid has sides")?;
+        model.constrain_group(name, cond).map_err(|m| c.err(&key, cond, m))?;
     }
 
     // Tractions on the grid's sides.
@@ -535,9 +483,8 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                     BodyShape::Cylinder { base, axis: axis.index(), radius: *radius, height: *height, sector: sector.map(f64::to_radians) };
                 (name, vec![material.clone()], shape, points_per_cell, velocity)
             }
-            BodySpec::Mesh { name, file, material, materials, points_per_cell, velocity, .. } => {
-                let dir = case.path.parent().unwrap_or(std::path::Path::new("."));
-                let (shape, mats) = super::gmsh_body::mesh_shape::<D>(&c, &key, dir, file, material, materials)?;
+            BodySpec::Mesh { name, file, material, materials, groups, points_per_cell, velocity, .. } => {
+                let (shape, mats) = super::gmsh_body::mesh_shape::<D>(&c, &key, dir, file, (material, materials), groups)?;
                 (name, mats, shape, points_per_cell, velocity)
             }
         };
@@ -550,9 +497,9 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             })
             .collect::<Result<_, _>>()?;
         let (lo, hi) = shape.bounds();
-        let tol = 1e-9 * g.cell_size;
+        let tol = 1e-9 * h;
         let inside = (0..D).all(|k| lo[k] >= gmin[k] - tol && hi[k] <= gmax[k] + tol);
-        let outside = format!("leaves the grid [{:?}, {:?}]", g.min, g.max);
+        let outside = format!("leaves the grid [{gmin:?}, {gmax:?}]");
         match b {
             BodySpec::Rectangle { min, max, .. } => {
                 c.require((0..D).all(|k| lo[k] >= gmin[k] - tol), &key("min"), min, &outside)?;
@@ -588,7 +535,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let message = format!("must be one of {allowed:?} for this body and element");
             c.require(allowed.contains(&ppc), &key("points_per_cell"), ppc, &message)?;
             // At most ppc points per element of the cells the body's bounding box covers.
-            let box_cells: f64 = (0..D).map(|k| ((hi[k] - lo[k]) / g.cell_size).ceil().max(1.0)).product();
+            let box_cells: f64 = (0..D).map(|k| ((hi[k] - lo[k]) / h).ceil().max(1.0)).product();
             points_bound += box_cells * kind.elements_per_cell() as f64 * ppc as f64;
             fits(&key("points_per_cell"), &ppc, points_bound)?;
             // Under GIMP a box's points sit at its sub-cells' centres, where their domains tile it.
@@ -596,7 +543,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             let seeds = if lattice {
                 // The centres of the grid's sub-cells that lie in the shape: boxes that tile it
                 // to a staircase (the volume is the shape's to O(h)), not the shape's own rule.
-                let h = g.cell_size;
                 let cover = BodyShape::Box {
                     min: std::array::from_fn(|k| gmin[k] + ((lo[k] - gmin[k]) / h).floor() * h),
                     max: std::array::from_fn(|k| gmin[k] + ((hi[k] - gmin[k]) / h).ceil() * h),
@@ -606,7 +552,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 c.require(!inside.is_empty(), &key("shape"), &shape, "holds no sub-cell centre of the grid (GIMP seeds bodies on them)")?;
                 inside
             } else {
-                seed_points(&shape, g.cell_size, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?
+                seed_points(&shape, h, ppc, kind, diagonal, placement).map_err(|m| c.err(key("shape"), &shape, m))?
             };
             seeds.into_iter().map(|s| (s, 0)).collect()
         };
@@ -629,6 +575,16 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 ));
             }
         }
+        if model.mesh.structured.is_none() {
+            // An unstructured grid need not be a box: every point must lie in one of its elements.
+            if let Some((s, _)) = seeds.iter().find(|(s, _)| model.mesh.find(s.x).is_none()) {
+                return Err(c.err(
+                    key("shape"),
+                    &this,
+                    format!("has material points outside the grid's mesh (one at {:?}): the grid must cover every body", s.x),
+                ));
+            }
+        }
         let field = initial_velocity(&c, &key, velocity, b.motion(), &shape)?;
         for (s, group) in &seeds {
             let m = mi[*group as usize];
@@ -639,7 +595,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         shapes.push(shape);
         body_material.push(mi);
     }
-    super::surface_load::apply(&c, &s.loads.surface, &shapes, &body_names, g.cell_size, &particles, &mut model)?;
+    super::surface_load::apply(&c, &s.loads.surface, &shapes, &body_names, h, &particles, &mut model)?;
     if let Some(spec) = &s.initial_stress {
         super::initial_stress::apply(&c, spec, &model, &shapes, &body_material, &mut particles)?;
     }
@@ -791,10 +747,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
                 base: col.base,
                 height: sc.height,
                 length: sc.length,
-                bin: 0.5 * g.cell_size,
+                bin: 0.5 * h,
                 rest_fraction: col.rest_fraction,
                 corner_points: Vec::new(),
-                cell: g.cell_size,
+                cell: h,
                 axis: col.axis,
                 edge_thickness,
             })
@@ -805,7 +761,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         col.track_corners(&particles);
     }
     let gravity_stage = s.initial_stress.as_ref().and_then(|i| i.gravity_steps);
-    Ok(Built { model, particles, settings, control, scales, column, body_names, snapshots, gravity_stage })
+    Ok(Built { model, particles, settings, control, scales, column, body_names, snapshots, gravity_stage, cell_size: h })
 }
 
 /// A value's name as the case file spells it (an enum's serde name).

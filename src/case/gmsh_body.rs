@@ -1,5 +1,6 @@
-//! A `shape = "mesh"` body: its Gmsh file read, its elements put in groups (one for all, or one per
-//! physical group), each group's material named.
+//! A `shape = "mesh"` body: its Gmsh file read (all its elements, or those of the physical groups
+//! `groups` names), its elements put in groups (one for all, or one per physical group), each
+//! group's material named.
 
 use super::CaseError;
 use super::build::Checker;
@@ -15,11 +16,23 @@ pub(super) fn mesh_shape<const D: usize>(
     key: &dyn Fn(&str) -> String,
     case_dir: &Path,
     file: &str,
-    material: &Option<String>,
-    materials: &BTreeMap<String, String>,
+    (material, materials): (&Option<String>, &BTreeMap<String, String>),
+    only: &[String],
 ) -> Result<(BodyShape<D>, Vec<String>), CaseError> {
     let path = case_dir.join(file);
-    let mesh = crate::gmsh::read(&path, D).map_err(|m| c.err(key("file"), file, format!("{}: {m}", path.display())))?;
+    let mut mesh = crate::gmsh::read(&path, D).map_err(|m| c.err(key("file"), file, format!("{}: {m}", path.display())))?;
+    if !only.is_empty() {
+        let groups = mesh.groups(D);
+        let label = |(t, n): &(i32, Option<String>)| n.clone().unwrap_or_else(|| t.to_string());
+        let known: Vec<String> = groups.iter().map(label).collect();
+        let mut keep = Vec::new();
+        for (i, name) in only.iter().enumerate() {
+            let tag = groups.iter().find(|g| label(g) == *name || g.0.to_string() == *name).map(|g| g.0);
+            let what = format!("no such physical group of {D}D elements in {file} (it has: {})", known.join(", "));
+            keep.push(tag.ok_or_else(|| c.err(format!("{}[{i}]", key("groups")), name, what))?);
+        }
+        mesh.cells.retain(|e| e.group.is_some_and(|t| keep.contains(&t)));
+    }
     if let Some((t, n)) = mesh.skipped.iter().next() {
         return Err(c.err(
             key("file"),

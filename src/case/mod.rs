@@ -4,6 +4,7 @@
 pub mod build;
 pub mod footprint;
 mod gmsh_body;
+mod grid;
 mod initial_stress;
 pub mod overrides;
 pub mod schema;

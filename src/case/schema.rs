@@ -55,12 +55,22 @@ pub enum ElementName {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridSpec {
-    /// Lowest corner (m): 2 components (plane strain) or 3 (3D).
+    /// Lowest corner (m): 2 components (plane strain) or 3 (3D). Not with `mesh`.
+    #[serde(default)]
     pub min: Vec<f64>,
-    /// Highest corner (m), as many components as `min`.
+    /// Highest corner (m), as many components as `min`. Not with `mesh`.
+    #[serde(default)]
     pub max: Vec<f64>,
-    /// Side of the cubic (square) cells (m); must divide the grid along every axis.
-    pub cell_size: f64,
+    /// Side of the cubic (square) cells (m); must divide the grid along every axis. With `mesh`:
+    /// the spacing boxes, polygons and cylinders are seeded at (default: the mesh's
+    /// characteristic size, the side of the square or cube of its mean cell).
+    #[serde(default)]
+    pub cell_size: Option<f64>,
+    /// An unstructured grid: a Gmsh `.msh` 4.1 file (relative to the case file) of linear
+    /// elements of one kind, instead of the box `min`, `max`, `cell_size`. Its physical groups of
+    /// faces are the boundary groups `[boundary.groups]` names.
+    #[serde(default)]
+    pub mesh: Option<String>,
     /// Default: the simplex of the dimension (triangle, tetrahedron).
     #[serde(default)]
     pub element: Option<ElementName>,
@@ -112,6 +122,10 @@ pub struct BoundarySpec {
     /// Rigid slip planes of any orientation (inclined floors, smooth walls inside the grid).
     #[serde(default)]
     pub planes: Vec<PlaneSpec>,
+    /// Conditions on an unstructured grid's named boundary groups (`group = "slip"` …), as on
+    /// the sides.
+    #[serde(default)]
+    pub groups: BTreeMap<String, SideCondition>,
 }
 
 /// `[[boundary.planes]]`: a rigid slip plane through `point` with `normal` pointing into the
@@ -413,6 +427,10 @@ pub enum BodySpec {
         /// Or the material of each physical group, by its name (or its tag, as a string).
         #[serde(default)]
         materials: BTreeMap<String, String>,
+        /// The physical groups (names, or tags as strings) that are the body, when not all are:
+        /// an unstructured grid's file whose groups are soil and the space around it.
+        #[serde(default)]
+        groups: Vec<String>,
         /// Points per mesh element (default: each element kind's default).
         #[serde(default)]
         points_per_cell: Option<usize>,

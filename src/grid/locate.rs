@@ -104,7 +104,22 @@ impl<const D: usize> Locator<D> {
                     idx[k] = (f.max(0.0) as usize).min(b.n[k] - 1);
                 }
                 let k = b.flat(&idx);
-                b.items[b.start[k] as usize..b.start[k + 1] as usize].iter().find_map(|&e| mesh.natural_in(e as usize, x).map(|xi| (e, xi)))
+                // The first candidate that holds x strictly, else the one x is least outside of
+                // (within the tolerance of `natural_in`): a point on or a hair outside a shared
+                // face gets the element the lattice would give it, whose gradients differ.
+                let mut best: Option<(u32, [f64; D], f64)> = None;
+                for &e in &b.items[b.start[k] as usize..b.start[k + 1] as usize] {
+                    if let Some(xi) = mesh.natural_in(e as usize, x) {
+                        let margin = mesh.inside_margin(&xi);
+                        if margin >= 0.0 {
+                            return Some((e, xi));
+                        }
+                        if best.is_none_or(|(_, _, m)| margin > m) {
+                            best = Some((e, xi, margin));
+                        }
+                    }
+                }
+                best.map(|(e, xi, _)| (e, xi))
             }
         }
     }

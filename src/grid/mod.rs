@@ -12,6 +12,7 @@ pub mod gimp;
 pub mod locate;
 pub mod periodic;
 pub mod structured;
+pub mod unstructured;
 
 pub use element::{ElementKind, Family, MAX_NODES, ReferenceElement, Shape};
 pub use structured::{Diagonal, StructuredGrid};
@@ -43,6 +44,9 @@ pub struct Mesh<const D: usize> {
     /// The period along each axis (a periodic mesh's length along it), or None.
     pub periods: [Option<f64>; D],
     pub sides: Vec<Side<D>>,
+    /// Named groups of boundary nodes with their normals (an unstructured mesh's; see
+    /// [`unstructured`]).
+    pub groups: Vec<unstructured::NodeGroup<D>>,
     simplex: Vec<SimplexGeometry<D>>,
     locator: Locator<D>,
     /// Structured grid description, when the mesh was generated as one.
@@ -84,6 +88,7 @@ impl<const D: usize> Mesh<D> {
             images: Vec::new(),
             periods: [None; D],
             sides,
+            groups: Vec::new(),
             simplex: Vec::new(),
             locator: structured.map_or(Locator::None, Locator::Structured),
             structured,
@@ -172,6 +177,16 @@ impl<const D: usize> Mesh<D> {
                 let xi = Cube::natural(&c[..1 << D], &x)?;
                 <Cube as ReferenceElement<D>>::inside(&xi).then_some(xi)
             }
+        }
+    }
+
+    /// How far natural coordinates ξ lie inside their element: the smallest barycentric
+    /// coordinate (simplex) or 1 − max |ξ_k| (cube); negative outside.
+    #[inline]
+    pub fn inside_margin(&self, xi: &[f64; D]) -> f64 {
+        match self.kind.family() {
+            Family::Simplex => xi.iter().fold(1.0 - xi.iter().sum::<f64>(), |m, &v| m.min(v)),
+            Family::Cube => 1.0 - xi.iter().fold(0.0f64, |m, v| m.max(v.abs())),
         }
     }
 
@@ -349,6 +364,11 @@ impl<const D: usize> Mesh<D> {
 
     pub fn side(&self, name: &str) -> Option<&Side<D>> {
         self.sides.iter().find(|s| s.name == name)
+    }
+
+    /// The named boundary group, if the mesh has it.
+    pub fn group(&self, name: &str) -> Option<&unstructured::NodeGroup<D>> {
+        self.groups.iter().find(|g| g.name == name)
     }
 
     /// Axis-aligned bounding box (min, max).

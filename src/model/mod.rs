@@ -3,9 +3,9 @@
 //! moving with the [`rigid`] bodies.
 
 pub mod friction;
-pub mod plane;
 pub mod rigid;
 pub mod side_walls;
+pub mod slip;
 pub mod time_function;
 
 pub use rigid::{Constraints, RigidBody};
@@ -68,8 +68,9 @@ pub struct Model<const D: usize> {
     pub pressures: Vec<PressureLoad<D>>,
     /// Friction of a plane-strain channel's side walls, if any.
     pub side_walls: Option<SideWalls>,
-    /// Rigid planes of any orientation, each with its contact nodes (see [`plane`]).
-    pub planes: Vec<(plane::Plane<D>, Vec<u32>)>,
+    /// Slip surfaces held by a penalty: rigid planes of any orientation and an unstructured
+    /// grid's curved slip groups, each with its nodes and their normals (see [`slip`]).
+    pub slip: Vec<slip::SlipSurface<D>>,
 }
 
 /// A traction on a body's face as forces on material points (by index): they move with the
@@ -119,7 +120,7 @@ impl<const D: usize> Model<D> {
             surface_loads: Vec::new(),
             pressures: Vec::new(),
             side_walls: None,
-            planes: Vec::new(),
+            slip: Vec::new(),
         }
     }
 
@@ -232,38 +233,90 @@ impl<const D: usize> Model<D> {
     /// Apply a condition on a named side. Slip needs an axis-aligned side.
     pub fn constrain(&mut self, side: &str, cond: SideCondition) -> Result<(), String> {
         let s = self.mesh.side(side).ok_or_else(|| format!("the mesh has no side named `{side}`"))?;
-        let comps: Vec<usize> = match cond {
-            SideCondition::Free => vec![],
-            SideCondition::Fixed => (0..D).collect(),
-            SideCondition::Slip | SideCondition::Friction(_) => {
-                let n = s.normal;
-                // The one axis the normal has a component along.
-                let along: Vec<usize> = (0..D).filter(|&k| n[k].abs() >= 1e-12).collect();
-                if along.len() == 1 {
-                    along
-                } else {
-                    return Err(format!("slip on side `{side}` needs an axis-aligned side (normal {n:?})"));
-                }
+        let (nodes, n) = (s.nodes.clone(), s.normal);
+        // The one axis the normal has a component along.
+        let along: Vec<usize> = (0..D).filter(|&k| n[k].abs() >= 1e-12).collect();
+        let axis = match (cond, along.len()) {
+            (SideCondition::Slip | SideCondition::Friction(_), 1) => Some((along[0], n[along[0]].signum())),
+            (SideCondition::Slip | SideCondition::Friction(_), _) => {
+                return Err(format!("slip on side `{side}` needs an axis-aligned side (normal {n:?})"));
             }
+            _ => None,
         };
-        for &node in &s.nodes.clone() {
+        self.hold(&nodes, axis, cond)
+    }
+
+    /// Apply a condition on a named boundary group of an unstructured mesh
+    /// ([`crate::grid::unstructured`]): `fixed` holds every component; `slip` holds the normal
+    /// one, exactly where a node's normal is along an axis and by a [`slip`] surface (named after
+    /// the group) elsewhere; friction needs a straight group along an axis.
+    pub fn constrain_group(&mut self, name: &str, cond: SideCondition) -> Result<(), String> {
+        let g = self.mesh.group(name).ok_or_else(|| {
+            let known: Vec<&str> = self.mesh.groups.iter().map(|g| g.name.as_str()).collect();
+            if known.is_empty() {
+                "the grid has no named boundary groups (physical groups of its faces)".to_string()
+            } else {
+                format!("the grid has no boundary group of that name (it has: {})", known.join(", "))
+            }
+        })?;
+        let g = g.clone();
+        match cond {
+            SideCondition::Free | SideCondition::Fixed => self.hold(&g.nodes, None, cond),
+            SideCondition::Slip => {
+                let mut surface = slip::SlipSurface { name: name.to_string(), nodes: Vec::new(), normals: Vec::new(), plane: None };
+                for (&node, normal) in g.nodes.iter().zip(&g.normals) {
+                    match crate::grid::unstructured::NodeGroup::axis_of(normal) {
+                        Some((k, _)) => self.fixed[node as usize][k] = true,
+                        None => {
+                            surface.nodes.push(node);
+                            surface.normals.push(*normal);
+                        }
+                    }
+                }
+                if !surface.nodes.is_empty() {
+                    self.slip.push(surface);
+                }
+                Ok(())
+            }
+            SideCondition::Friction(_) => {
+                let axis = crate::grid::unstructured::NodeGroup::axis_of(&g.normals[0]);
+                let straight = axis.is_some() && g.normals.iter().all(|n| crate::grid::unstructured::NodeGroup::axis_of(n) == axis);
+                if !straight {
+                    return Err(format!(
+                        "friction on group `{name}` needs a straight group along an axis (its normals vary or are inclined)"
+                    ));
+                }
+                self.hold(&g.nodes, axis, cond)
+            }
+        }
+    }
+
+    /// Hold `nodes` as `cond` asks; `axis` (the normal's axis and outward sign) for slip and
+    /// friction.
+    fn hold(&mut self, nodes: &[u32], axis: Option<(usize, f64)>, cond: SideCondition) -> Result<(), String> {
+        let comps: Vec<usize> = match (cond, axis) {
+            (SideCondition::Free, _) => vec![],
+            (SideCondition::Fixed, _) => (0..D).collect(),
+            (_, Some((k, _))) => vec![k],
+            (_, None) => return Err("slip needs the normal's axis".into()),
+        };
+        for &node in nodes {
             for &c in &comps {
                 self.fixed[node as usize][c] = true;
             }
         }
-        if let SideCondition::Friction(mu) = cond {
+        if let (SideCondition::Friction(mu), Some((axis, outward))) = (cond, axis) {
             if !(mu.is_finite() && mu >= 0.0) {
                 return Err(format!("a friction coefficient must be a number ≥ 0 (got {mu})"));
             }
-            let axis = comps[0];
             // A node shared with a side already fixed in a tangential component (a corner) has
             // nothing to slide along there: it stays as that side leaves it.
-            for &node in &s.nodes {
+            for &node in nodes {
                 if (0..D).any(|c| c != axis && self.fixed[node as usize][c]) {
                     continue;
                 }
                 self.friction.retain(|f| f.node != node);
-                self.friction.push(FrictionNode { node, axis: axis as u8, outward: s.normal[axis].signum(), mu });
+                self.friction.push(FrictionNode { node, axis: axis as u8, outward, mu });
             }
         }
         Ok(())

@@ -26,7 +26,7 @@ pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme, Transf
 
 use crate::linalg::{DofMap, LinearSolver, Pattern, Scatter, make_solver};
 use crate::material::ConstitutiveLaw;
-use crate::model::{Constraints, Model};
+use crate::model::{Constraints, Model, slip};
 use crate::particles::Particles;
 use assemble::{AssemblyBuffers, AssemblyInput};
 use locate::Located;
@@ -328,9 +328,10 @@ pub struct Stepper<const D: usize> {
     /// Points carrying follower pressures in the current step, with their w_p (see
     /// [`pressure`]; empty: none).
     pressure_points: Vec<(u32, [f64; D])>,
-    /// Contact nodes of rigid planes in the current step: (node, plane) with a free component.
-    plane_contacts: Vec<(u32, u16)>,
-    /// Force of the material on each plane after the last step.
+    /// Nodes of slip surfaces in the current step with a free component: (node, its unit
+    /// normal, surface).
+    plane_contacts: Vec<(u32, [f64; D], u16)>,
+    /// Force of the material on each slip surface after the last step.
     plane_forces: Vec<[f64; D]>,
 }
 
@@ -429,7 +430,7 @@ impl<const D: usize> Stepper<D> {
         &self.body_forces
     }
 
-    /// The force of the material on each slip plane after the last step (N/m in 2D, N in 3D).
+    /// The force of the material on each slip surface after the last step (N/m in 2D, N in 3D).
     pub fn plane_forces(&self) -> &[[f64; D]] {
         &self.plane_forces
     }
@@ -544,14 +545,14 @@ impl<const D: usize> Stepper<D> {
             walls.normal_forces(mesh, particles, &self.located, &mut self.wall_normal);
         }
         self.plane_contacts.clear();
-        for (p, (plane, nodes)) in model.planes.iter().enumerate() {
-            for &n in nodes {
+        for (p, surface) in model.slip.iter().enumerate() {
+            for (&n, normal) in surface.nodes.iter().zip(&surface.normals) {
                 if self.nodal.active[n as usize] && (0..D).any(|c| system.dofs.get(n, c) != crate::linalg::NONE) {
-                    self.plane_contacts.push((n, p as u16));
+                    self.plane_contacts.push((n, *normal, p as u16));
                     // The node starts the step without normal motion, as a side's slip node does
                     // (else Newmark would reflect the projected normal velocity every step).
-                    plane.tangential(&mut self.nodal.v[n as usize]);
-                    plane.tangential(&mut self.nodal.a[n as usize]);
+                    slip::tangential(normal, &mut self.nodal.v[n as usize]);
+                    slip::tangential(normal, &mut self.nodal.a[n as usize]);
                 }
             }
         }
@@ -587,7 +588,7 @@ impl<const D: usize> Stepper<D> {
             }),
             walls: model.side_walls.map(|w| (&self.wall_normal[..], w.mu, &system.dofs)),
             pressures: follower.then_some((&self.pressure_points[..], &system.dofs)),
-            planes: (!self.plane_contacts.is_empty()).then_some((&model.planes[..], &self.plane_contacts[..], &system.dofs)),
+            slip: (!self.plane_contacts.is_empty()).then_some((&self.plane_contacts[..], &system.dofs)),
         };
         let report = newton::solve(&input, self.solver.as_mut(), &mut self.buffers, &mut self.work, &mut self.du, &mut self.pi);
         let report = match report {
@@ -615,13 +616,13 @@ impl<const D: usize> Stepper<D> {
         times.assemble = report.assemble_s;
         times.solve = report.solve_s;
 
-        if !model.planes.is_empty() {
-            // The force of the material on each plane, Σ k (n·Δu) n over its nodes: the
-            // residual's gain, minus the plane's force on the material ([`crate::model::plane`]).
+        if !model.slip.is_empty() {
+            // The force of the material on each slip surface, Σ k (n·Δu) n over its nodes: the
+            // residual's gain, minus the wall's force on the material ([`crate::model::slip`]).
             self.plane_forces.clear();
-            self.plane_forces.resize(model.planes.len(), [0.0; D]);
-            for (&(n, p), &k) in self.plane_contacts.iter().zip(self.work.plane_penalties()) {
-                let (r, _) = model.planes[p as usize].0.response(k, &self.du[n as usize]);
+            self.plane_forces.resize(model.slip.len(), [0.0; D]);
+            for (&(n, normal, p), &k) in self.plane_contacts.iter().zip(self.work.plane_penalties()) {
+                let (r, _) = slip::response(&normal, k, &self.du[n as usize]);
                 for c in 0..D {
                     self.plane_forces[p as usize][c] += r[c];
                 }

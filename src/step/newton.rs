@@ -44,7 +44,7 @@ use super::time_scheme::Integrator;
 use crate::linalg::{DofMap, LinearSolver, NONE, Pattern, SystemMatrix};
 use crate::model::FrictionNode;
 use crate::model::friction::{resistance, resistance_jacobian};
-use crate::model::plane::{PENALTY, Plane};
+use crate::model::slip::{PENALTY, response};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -89,9 +89,9 @@ pub struct NewtonInput<'a, const D: usize> {
     /// Follower pressures: the loaded points with their w_p and the equation numbering (see
     /// [`super::pressure`]), if any.
     pub pressures: Option<(&'a [(u32, [f64; D])], &'a DofMap)>,
-    /// Rigid planes: the model's planes, the step's contact nodes (node, plane) and the
-    /// equation numbering (see [`crate::model::plane`]), if any.
-    pub planes: Option<(&'a [(Plane<D>, Vec<u32>)], &'a [(u32, u16)], &'a DofMap)>,
+    /// Slip surfaces: the step's nodes on them (node, unit normal, surface) and the equation
+    /// numbering (see [`crate::model::slip`]), if any.
+    pub slip: Option<(&'a [(u32, [f64; D], u16)], &'a DofMap)>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -222,8 +222,8 @@ pub fn solve<const D: usize>(
         if let Some(walls) = inp.walls {
             res = add_wall_friction(inp, walls, du, tangent, work, res);
         }
-        if let Some(planes) = inp.planes {
-            res = add_planes(inp, planes, du, tangent, it == 0 && tangent, work, res);
+        if let Some(slip) = inp.slip {
+            res = add_slip(inp, slip, du, tangent, it == 0 && tangent, work, res);
         }
         rep.assemble_s += t0.elapsed().as_secs_f64();
         let res = res.sqrt();
@@ -377,12 +377,12 @@ fn add_node_block<const D: usize>(
     res2
 }
 
-/// Add the slip planes' penalty (crate::model::plane) to the residual of their nodes and, with
+/// Add the slip surfaces' penalty (crate::model::slip) to the residual of their nodes and, with
 /// `tangent`, its block to the tangent; `first` (the step's first tangent) sets each node's
 /// penalty from its diagonal. Returns the updated squared residual norm `res2`.
-fn add_planes<const D: usize>(
+fn add_slip<const D: usize>(
     inp: &NewtonInput<'_, D>,
-    (planes, contacts, dofs): (&[(Plane<D>, Vec<u32>)], &[(u32, u16)], &DofMap),
+    (contacts, dofs): (&[(u32, [f64; D], u16)], &DofMap),
     du: &[[f64; D]],
     tangent: bool,
     first: bool,
@@ -391,7 +391,7 @@ fn add_planes<const D: usize>(
 ) -> f64 {
     if first {
         work.plane_k.clear();
-        for &(n, _) in contacts {
+        for &(n, _, _) in contacts {
             let diag = (0..D)
                 .map(|c| dofs.get(n, c))
                 .filter(|&g| g != NONE)
@@ -400,10 +400,10 @@ fn add_planes<const D: usize>(
             work.plane_k.push(PENALTY * diag);
         }
     }
-    for (i, &(n, p)) in contacts.iter().enumerate() {
+    for (i, (n, normal, _)) in contacts.iter().enumerate() {
         let k = work.plane_k[i];
-        let (r, j) = planes[p as usize].0.response(k, &du[n as usize]);
-        res2 = add_node_block(inp, dofs, n, &r, tangent.then_some(&j), work, res2);
+        let (r, j) = response(normal, k, &du[*n as usize]);
+        res2 = add_node_block(inp, dofs, *n, &r, tangent.then_some(&j), work, res2);
     }
     res2.max(0.0)
 }

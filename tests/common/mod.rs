@@ -130,3 +130,49 @@ pub fn layered_overburden(y: f64) -> f64 {
     let g = 9.81;
     if y > 0.6 { 1600.0 * g * (1.0 - y) } else { 1600.0 * g * 0.4 + 2000.0 * g * (0.6 - y) }
 }
+
+/// The Neo-Hookean column under self-weight with rollers on its base and sides (tests/
+/// column_self_weight.rs, tests/unstructured_grid.rs): uniaxial strain, exact in the reference
+/// height Y, σ_yy(λ(Y)) = −ρ₀ g (H₀ − Y) with σ_yy = [K ln λ + ⅔ G λ^(−2/3) (λ² − 1)] / λ, and
+/// u(Y) = ∫₀^Y (λ − 1) dY'.
+pub mod self_weight {
+    pub const RHO: f64 = 2000.0;
+    pub const G: f64 = 9.81;
+    pub const H0: f64 = 1.0;
+    pub const W: f64 = 0.25;
+
+    pub fn sigma_yy(k: f64, g: f64, lam: f64) -> f64 {
+        (k * lam.ln() + 2.0 / 3.0 * g * lam.powf(-2.0 / 3.0) * (lam * lam - 1.0)) / lam
+    }
+
+    /// Stretch at reference height Y (Newton on σ_yy(λ) = −ρ g (H₀ − Y)).
+    pub fn stretch(k: f64, g: f64, y: f64) -> f64 {
+        let target = -RHO * G * (H0 - y);
+        let mut lam = 1.0;
+        for _ in 0..100 {
+            let h = 1e-7;
+            let f = sigma_yy(k, g, lam) - target;
+            let df = (sigma_yy(k, g, lam + h) - sigma_yy(k, g, lam - h)) / (2.0 * h);
+            lam -= f / df;
+            if f.abs() < 1e-12 * RHO * G * H0 {
+                break;
+            }
+        }
+        lam
+    }
+
+    /// Analytic displacement at reference height Y (Gauss-Legendre, 64 panels of 5 points).
+    pub fn exact_u(k: f64, g: f64, y: f64) -> f64 {
+        let (x, w) = talus::grid::element::quadrature::gauss_legendre(5).unwrap();
+        let panels = 64;
+        let hp = y / panels as f64;
+        let mut s = 0.0;
+        for i in 0..panels {
+            for (xi, wi) in x.iter().zip(&w) {
+                let yy = (i as f64 + 0.5 * (1.0 + xi)) * hp;
+                s += 0.5 * hp * wi * (stretch(k, g, yy) - 1.0);
+            }
+        }
+        s
+    }
+}

@@ -1,18 +1,21 @@
-//! Rigid slip planes of any orientation: a floor inclined at any angle, a smooth wall that is
-//! not a grid side. Each plane is a point x₀ and a unit normal n pointing from the wall into the
-//! material; the grid nodes on or behind it, (x_I − x₀)·n ≤ 0, are its nodes (those the
-//! material's elements share with the wall, as a grid side's nodes are a side's). Like a side's
-//! `slip`, a plane holds its nodes' normal motion both ways and leaves them free along it:
-//! n·Δu_I = 0.
+//! Slip surfaces: grid nodes held against motion normal to a rigid wall and free along it,
+//! n_I·Δu_I = 0 for each node I with its own unit normal n_I. Two kinds of wall give them:
+//! - a **plane** of any orientation (`[[boundary.planes]]`: a floor inclined at any angle, a
+//!   smooth wall that is not a grid side), a point x₀ and a unit normal n pointing from the wall
+//!   into the material; the grid nodes on or behind it, (x_I − x₀)·n ≤ 0, are its nodes (those the
+//!   material's elements share with the wall, as a grid side's nodes are a side's);
+//! - a **named boundary group** of an unstructured grid (`[boundary.groups]`, a curved wall), its
+//!   nodes with the normals of the faces they bound ([`crate::grid::unstructured`]), where a node's
+//!   normal is not along an axis (those are held exactly, as a side's).
 //!
-//! The condition is a penalty on the step's increment: the residual
-//! (r = f_int − f_ext − f_wall + inertia) of a plane's node gains Δr = k (n·Δu_I) n, and the
-//! tangent k n nᵀ — one symmetric block per node, so the solver and the line search stay as
-//! they were. The penalty k is [`PENALTY`] × the node's largest diagonal entry of the step's
-//! first tangent (inertia and stiffness: it scales with both), so that the normal motion left
-//! is ~1e-6 of the node's free motion per step. (A grid side's components are removed from the
-//! equations instead; an inclined plane would need each node's components rotated to its
-//! normal, which the penalty avoids.)
+//! Like a side's `slip`, the surface holds its nodes' normal motion both ways. The condition is a
+//! penalty on the step's increment: the residual (r = f_int − f_ext − f_wall + inertia) of a
+//! surface's node gains Δr = k (n·Δu_I) n, and the tangent k n nᵀ — one symmetric block per
+//! node, so the solver and the line search stay as they were. The penalty k is [`PENALTY`] × the
+//! node's largest diagonal entry of the step's first tangent (inertia and stiffness: it scales
+//! with both), so that the normal motion left is ~1e-6 of the node's free motion per step. (A
+//! grid side's components are removed from the equations instead; an inclined wall would need
+//! each node's components rotated to its normal, which the penalty avoids.)
 //!
 //! Coulomb friction on planes is not offered: three variants were tried on a block on a 20°
 //! plane — a friction regularised in the velocity as on the grid's sides (with the normal force
@@ -25,6 +28,31 @@ use crate::grid::Mesh;
 
 /// The penalty k relative to a node's largest tangent diagonal entry.
 pub const PENALTY: f64 = 1e6;
+
+/// A slip surface: its name (the time series' columns `{name}_force_x` …), its nodes and each
+/// node's unit normal, and the plane it came from, if one did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlipSurface<const D: usize> {
+    pub name: String,
+    pub nodes: Vec<u32>,
+    pub normals: Vec<[f64; D]>,
+    pub plane: Option<Plane<D>>,
+}
+
+/// `v` less its component along the unit normal `n`.
+pub fn tangential<const D: usize>(n: &[f64; D], v: &mut [f64; D]) {
+    let along: f64 = (0..D).map(|c| v[c] * n[c]).sum();
+    for c in 0..D {
+        v[c] -= along * n[c];
+    }
+}
+
+/// The residual's gain k (n·Δu) n at a surface's node of unit normal `n` and its derivative
+/// k n nᵀ, for penalty `k` and increment `du`.
+pub fn response<const D: usize>(n: &[f64; D], k: f64, du: &[f64; D]) -> ([f64; D], [[f64; D]; D]) {
+    let g: f64 = (0..D).map(|c| n[c] * du[c]).sum();
+    (std::array::from_fn(|c| k * g * n[c]), std::array::from_fn(|c| std::array::from_fn(|m| k * n[c] * n[m])))
+}
 
 /// A rigid slip plane: a point on it and the unit normal into the material.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,20 +75,10 @@ impl<const D: usize> Plane<D> {
             .collect()
     }
 
-    /// `v` less its component along the normal.
-    pub fn tangential(&self, v: &mut [f64; D]) {
-        let along: f64 = (0..D).map(|c| v[c] * self.normal[c]).sum();
-        for c in 0..D {
-            v[c] -= along * self.normal[c];
-        }
-    }
-
-    /// The residual's gain k (n·Δu) n at a plane's node and its derivative k n nᵀ, for penalty
-    /// `k` and increment `du`.
-    pub fn response(&self, k: f64, du: &[f64; D]) -> ([f64; D], [[f64; D]; D]) {
-        let n = &self.normal;
-        let g: f64 = (0..D).map(|c| n[c] * du[c]).sum();
-        (std::array::from_fn(|c| k * g * n[c]), std::array::from_fn(|c| std::array::from_fn(|m| k * n[c] * n[m])))
+    /// The surface of this plane's nodes on `mesh`, named `name`.
+    pub fn surface(&self, mesh: &Mesh<D>, name: String) -> SlipSurface<D> {
+        let nodes = self.contact_nodes(mesh);
+        SlipSurface { name, normals: vec![self.normal; nodes.len()], nodes, plane: Some(*self) }
     }
 }
 
@@ -74,10 +92,10 @@ mod tests {
         let plane = Plane::<2> { point: [0.0, 0.0], normal: [-t.sin(), t.cos()] };
         let k = 1e5;
         // Along the plane: no force; into it or away: k g n.
-        let (r, _) = plane.response(k, &[t.cos(), t.sin()]);
+        let (r, _) = response(&plane.normal, k, &[t.cos(), t.sin()]);
         assert!(r.iter().all(|v| v.abs() < 1e-10 * k), "{r:?}");
         let du = [3e-4, -2e-4];
-        let (r, j) = plane.response(k, &du);
+        let (r, j) = response(&plane.normal, k, &du);
         let g = du[0] * plane.normal[0] + du[1] * plane.normal[1];
         for c in 0..2 {
             assert!((r[c] - k * g * plane.normal[c]).abs() < 1e-12 * k);
