@@ -1,4 +1,4 @@
-"""Write the Gmsh meshes under tests/data/ that tests/gmsh_bodies.rs, tests/surface_pressure.rs and
+"""Write the Gmsh meshes under tests/data/ (and cases/meshes/) that tests/gmsh_bodies.rs, tests/surface_pressure.rs and
 tests/unstructured_grid.rs read.
 
 Run with the gmsh Python wheel (pip install gmsh; 4.15.2 wrote the committed files):
@@ -64,7 +64,7 @@ def slope3d(name, hexes=False):
     gmsh.finalize()
 
 
-def quarter_ring(name, size, depth=None):
+def quarter_ring(name, size, depth=None, out=OUT):
     """A quarter of a thick cylinder, 0.5 <= r <= 1 m, x, y >= 0 (physical "steel"), with its
     bore (r = 0.5) and rim (r = 1) as named physical curves; with `depth`, extruded along z
     (a volume "steel" with surfaces "bore" and "rim")."""
@@ -93,7 +93,7 @@ def quarter_ring(name, size, depth=None):
     gmsh.option.setNumber("Mesh.MeshSizeMax", size)
     gmsh.model.mesh.generate(dim)
     gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
-    gmsh.write(os.path.join(OUT, name + ".msh"))
+    gmsh.write(os.path.join(out, name + ".msh"))
     gmsh.finalize()
 
 
@@ -130,6 +130,9 @@ slope3d("block_hex", hexes=True)
 quarter_ring("ring_tri", 0.05)
 quarter_ring("ring_tri_fine", 0.025)
 quarter_ring("ring_tet", 0.1, depth=0.2)
+# The grid and body of cases/ring_held_on_rim.toml.
+os.makedirs(os.path.join(OUT, "..", "..", "cases", "meshes"), exist_ok=True)
+quarter_ring("quarter_ring", 0.05, out=os.path.join(OUT, "..", "..", "cases", "meshes"))
 column_grid("column_grid_coarse", 0.0625)
 column_grid("column_grid", 0.03125)
 column_grid("column_grid_fine", 0.015625)

@@ -390,12 +390,15 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
     let mass_unit = if D == 2 { "kg/m" } else { "kg" };
     println!("{}: ok ({})", case.file(), if D == 2 { "2D, plane strain" } else { "3D" });
     println!(
-        "  grid       {} nodes, {} {} elements {} {} m",
+        "  grid       {} nodes, {} {} elements {}",
         thousands(m.n_nodes()),
         thousands(m.n_elements()),
         m.kind.name(),
-        if m.structured.is_some() { "of" } else { "(unstructured) of characteristic size" },
-        b.cell_size
+        if m.structured.is_some() {
+            format!("of {} m", b.cell_size)
+        } else {
+            format!("(unstructured, {}) of characteristic size {:.4} m", case.spec.grid.mesh.as_deref().unwrap_or(""), b.cell_size)
+        }
     );
     let bd = &case.spec.boundary;
     let mut sides = vec![("left", bd.left), ("right", bd.right), ("bottom", bd.bottom), ("top", bd.top)];
@@ -408,6 +411,10 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
         other => talus::case::spelt(other),
     };
     println!("  boundary   {}", sides.iter().map(|(n, c)| format!("{n} {}", said(c))).collect::<Vec<_>>().join(", "));
+    for g in &m.groups {
+        let cond = bd.groups.get(&g.name).copied().unwrap_or_default();
+        println!("  group      {}: {} grid nodes, {}", g.name, g.nodes.len(), said(&cond));
+    }
     for surface in &b.model.slip {
         let v = |x: &[f64; D]| x.iter().map(|c| format!("{c:.4}")).collect::<Vec<_>>().join(", ");
         match &surface.plane {
@@ -417,7 +424,7 @@ fn check<const D: usize>(case: &Case) -> anyhow::Result<()> {
                 v(&plane.normal),
                 surface.nodes.len()
             ),
-            None => println!("  group      {}: slip along its curved faces, {} grid nodes", surface.name, surface.nodes.len()),
+            None => println!("  group      {}: {} of its nodes held along their inclined normals", surface.name, surface.nodes.len()),
         }
     }
     let ramp = if b.model.gravity_factor.is_constant() { String::new() } else { format!(" × λ(t) = {:?}", b.model.gravity_factor) };

@@ -430,6 +430,50 @@ fn plane_errors_name_key_and_value() {
     bad("{point=[0.0],normal=[0.0,1.0]}", &["column_collapse_quick.toml", "boundary.planes[0].point", "[0.0]", "2 finite"]);
     bad("{point=[0.0,0.0],normal=[0.0,0.0]}", &["boundary.planes[0].normal", "[0.0, 0.0]", "not all zero"]);
     bad("{point=[0.0,-5.0],normal=[0.0,1.0]}", &["boundary.planes[0].point", "[0.0, -5.0]", "outside the grid"]);
-    // Planes are smooth: friction on them is not offered (src/model/plane.rs says why).
+    // Planes are smooth: friction on them is not offered (src/model/slip.rs says why).
     bad("{point=[0.0,0.0],normal=[0.0,1.0],friction=0.3}", &["boundary.planes[0].friction", "unknown field"]);
+}
+
+#[test]
+fn unstructured_grid_errors_name_key_and_value() {
+    // The column of tests/unstructured_grid.rs on tests/data/column_grid_coarse.msh (groups
+    // "soil", "air"; face group "base"), or the quarter ring ring_tri.msh (face groups "bore",
+    // "rim"), each edited to one mistake.
+    let column = |grid: &str, extra: &str, body: &str| {
+        format!(
+            "[grid]\n{grid}\n\n[boundary]\nleft = \"slip\"\n{extra}\n\n[materials.soft]\nmodel = \"neo_hookean\"\ndensity = 2000.0\n\
+             youngs_modulus = 150e3\npoisson_ratio = 0.3\n\n[[bodies]]\n{body}\nmaterial = \"soft\"\n\n\
+             [solver]\ntime_scheme = \"quasi_static\"\ndt = 1.0\nend_time = 1.0\n"
+        )
+    };
+    let rect = "shape = \"rectangle\"\nmin = [0.0, 0.0]\nmax = [0.25, 1.0]\npoints_per_cell = 6";
+    let ok = "mesh = \"column_grid_coarse.msh\"";
+    let bad = |text: String, parts: &[&str]| {
+        let e = match Case::from_str(&text, Path::new("tests/data/case.toml"), &[]).and_then(|c| build::<2>(&c).map(|_| ())) {
+            Ok(_) => panic!("accepted {text}"),
+            Err(e) => e.to_string(),
+        };
+        for part in parts {
+            assert!(e.contains(part), "'{part}' not in: {e}");
+        }
+    };
+    let fine = Case::from_str(&column(ok, "[boundary.groups]\nbase = \"fixed\"", rect), Path::new("tests/data/case.toml"), &[]).unwrap();
+    assert!(build::<2>(&fine).is_ok());
+    bad(column(&format!("{ok}\nmin = [0.0, 0.0]"), "", rect), &["tests/data/case.toml", "grid.min", "either `mesh` or the box"]);
+    bad(column("mesh = \"nowhere.msh\"", "", rect), &["grid.mesh", "\"nowhere.msh\"", "cannot read it"]);
+    bad(column(ok, "[boundary.groups]\nlid = \"slip\"", rect), &["boundary.groups.lid", "Slip", "it has: base"]);
+    bad(column(ok, "periodic = [\"x\"]", rect), &["boundary.periodic[0]", "structured grid"]);
+    bad(column(&format!("{ok}\nbasis = \"gimp\""), "", rect), &["grid.basis", "structured grid"]);
+    bad(column(&format!("{ok}\nelement = \"quad\""), "", rect), &["grid.element", "comes from the mesh"]);
+    let box_grid = "min = [0.0, 0.0]\nmax = [0.25, 1.25]\ncell_size = 0.125";
+    bad(column(box_grid, "[boundary.groups]\nbase = \"slip\"", rect), &["boundary.groups.base", "unstructured grid"]);
+    let mesh_body = "shape = \"mesh\"\nfile = \"column_grid_coarse.msh\"\ngroups = [\"rock\"]";
+    bad(column(ok, "", mesh_body), &["bodies[0].groups[0]", "\"rock\"", "it has: soil, air"]);
+    // The ring's rim is curved: friction needs a straight group; its bore is a hole, outside
+    // the grid's elements.
+    let ring = "mesh = \"ring_tri.msh\"";
+    let ring_body = "shape = \"mesh\"\nfile = \"ring_tri.msh\"";
+    bad(column(ring, "[boundary.groups]\nrim = { friction = 0.3 }", ring_body), &["boundary.groups.rim", "straight group"]);
+    let hole = "shape = \"rectangle\"\nmin = [0.0, 0.0]\nmax = [0.3, 0.3]\npoints_per_cell = 6";
+    bad(column(ring, "", hole), &["bodies[0].shape", "outside the grid's mesh"]);
 }
