@@ -186,26 +186,60 @@ fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).position(|w| w == needle)
 }
 
+/// A physical group to write: its dimension, name and elements (kind, node ids).
+pub struct Group<'a> {
+    pub dim: usize,
+    pub name: &'a str,
+    pub elements: &'a [(CellKind, Vec<usize>)],
+}
+
 /// A Gmsh `.msh` 4.1 ASCII file of one physical group `name` (tag 1) of dimension `dim`: the
 /// nodes by id and the elements by kind and node ids (the importers' way of handing a body mesh
 /// to a case).
 pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, elements: &[(CellKind, Vec<usize>)]) -> String {
+    write_groups(nodes, &[Group { dim, name, elements }])
+}
+
+/// A Gmsh `.msh` 4.1 ASCII file of the nodes by id and the physical groups, each its own
+/// entity (tags 1, 2, … in the order given): a grid's elements and named groups of its faces.
+/// The nodes are listed under the first group's entity.
+pub fn write_groups(nodes: &BTreeMap<usize, [f64; 3]>, groups: &[Group]) -> String {
     use std::fmt::Write;
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for x in nodes.values() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(x[k]);
-            hi[k] = hi[k].max(x[k]);
-        }
-    }
     let mut s = String::new();
     let _ = writeln!(s, "$MeshFormat\n4.1 0 8\n$EndMeshFormat");
-    let _ = writeln!(s, "$PhysicalNames\n1\n{dim} 1 \"{name}\"\n$EndPhysicalNames");
-    let counts = if dim == 2 { "0 0 1 0" } else { "0 0 0 1" };
-    let _ = writeln!(s, "$Entities\n{counts}\n1 {} {} {} {} {} {} 1 1 0\n$EndEntities", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    let _ = writeln!(s, "$PhysicalNames\n{}", groups.len());
+    for (t, g) in groups.iter().enumerate() {
+        let _ = writeln!(s, "{} {} \"{}\"", g.dim, t + 1, g.name);
+    }
+    let _ = writeln!(s, "$EndPhysicalNames");
+    // Entities: one per group, its bounding box, its physical tag, no bounding entities.
+    let mut counts = [0usize; 4];
+    for g in groups {
+        counts[g.dim] += 1;
+    }
+    let _ = writeln!(s, "$Entities\n{} {} {} {}", counts[0], counts[1], counts[2], counts[3]);
+    for d in 0..4 {
+        for (t, g) in groups.iter().enumerate().filter(|(_, g)| g.dim == d) {
+            let mut lo = [f64::INFINITY; 3];
+            let mut hi = [f64::NEG_INFINITY; 3];
+            for (_, e) in g.elements {
+                for id in e {
+                    if let Some(x) = nodes.get(id) {
+                        for k in 0..3 {
+                            lo[k] = lo[k].min(x[k]);
+                            hi[k] = hi[k].max(x[k]);
+                        }
+                    }
+                }
+            }
+            let tail = if d == 0 { "" } else { " 0" };
+            let _ = writeln!(s, "{} {} {} {} {} {} {} 1 {}{tail}", t + 1, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], t + 1);
+        }
+    }
+    let _ = writeln!(s, "$EndEntities");
     let (first, last) = (nodes.keys().next().copied().unwrap_or(0), nodes.keys().last().copied().unwrap_or(0));
-    let _ = writeln!(s, "$Nodes\n1 {} {first} {last}\n{dim} 1 0 {}", nodes.len(), nodes.len());
+    let home = groups.first().map_or(0, |g| g.dim);
+    let _ = writeln!(s, "$Nodes\n1 {} {first} {last}\n{home} 1 0 {}", nodes.len(), nodes.len());
     for id in nodes.keys() {
         let _ = writeln!(s, "{id}");
     }
@@ -213,23 +247,29 @@ pub fn write_ascii(dim: usize, name: &str, nodes: &BTreeMap<usize, [f64; 3]>, el
         let _ = writeln!(s, "{:?} {:?} {:?}", x[0], x[1], x[2]);
     }
     let _ = writeln!(s, "$EndNodes");
-    let kinds: Vec<CellKind> = [CellKind::Line, CellKind::Triangle, CellKind::Quad, CellKind::Tetrahedron, CellKind::Hexahedron]
-        .into_iter()
-        .filter(|k| elements.iter().any(|(e, _)| e == k))
-        .collect();
-    let _ = writeln!(s, "$Elements\n{} {} 1 {}", kinds.len(), elements.len(), elements.len());
+    let gmsh_type = |kind: CellKind| match kind {
+        CellKind::Line => 1,
+        CellKind::Triangle => 2,
+        CellKind::Quad => 3,
+        CellKind::Tetrahedron => 4,
+        CellKind::Hexahedron => 5,
+    };
+    let kinds = [CellKind::Line, CellKind::Triangle, CellKind::Quad, CellKind::Tetrahedron, CellKind::Hexahedron];
+    let mut blocks = Vec::new();
+    for (t, g) in groups.iter().enumerate() {
+        for kind in kinds {
+            let of_kind: Vec<&Vec<usize>> = g.elements.iter().filter(|(k, _)| *k == kind).map(|(_, n)| n).collect();
+            if !of_kind.is_empty() {
+                blocks.push((g.dim, t + 1, kind, of_kind));
+            }
+        }
+    }
+    let total: usize = blocks.iter().map(|b| b.3.len()).sum();
+    let _ = writeln!(s, "$Elements\n{} {total} 1 {total}", blocks.len());
     let mut id = 0;
-    for kind in kinds {
-        let of_kind: Vec<&Vec<usize>> = elements.iter().filter(|(k, _)| *k == kind).map(|(_, n)| n).collect();
-        let gmsh_type = match kind {
-            CellKind::Line => 1,
-            CellKind::Triangle => 2,
-            CellKind::Quad => 3,
-            CellKind::Tetrahedron => 4,
-            CellKind::Hexahedron => 5,
-        };
-        let _ = writeln!(s, "{dim} 1 {gmsh_type} {}", of_kind.len());
-        for n in of_kind {
+    for (dim, tag, kind, elements) in blocks {
+        let _ = writeln!(s, "{dim} {tag} {} {}", gmsh_type(kind), elements.len());
+        for n in elements {
             id += 1;
             let list: Vec<String> = n.iter().map(|v| v.to_string()).collect();
             let _ = writeln!(s, "{id} {}", list.join(" "));
@@ -258,9 +298,26 @@ $Elements\n2 3 1 3\n2 1 2 2\n1 1 2 3\n2 1 3 4\n2 2 3 1\n3 2 10 20 3\n$EndElement
         assert_eq!(m.cells[0].nodes, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]]);
         assert_eq!(m.cells[0].tags, vec![1, 2, 3]);
         assert_eq!(m.cells[2].kind, CellKind::Quad);
-        assert_eq!(m.cells[2].tags, vec![10, 20, 3, 4]);
+        assert_eq!(m.cells[2].tags, vec![2, 10, 20, 3]);
         assert_eq!(m.cells[2].nodes, vec![[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [1.0, 1.0, 0.0]]);
         assert_eq!(m.groups(2), vec![(1, Some("soil".to_string())), (2, None)]);
         assert!(parse(b"$MeshFormat\n2.2 0 8\n$EndMeshFormat\n", 2).is_err());
+    }
+
+    #[test]
+    fn written_groups_read_back() {
+        let nodes: BTreeMap<usize, [f64; 3]> =
+            [(1, [0.0, 0.0, 0.0]), (2, [1.0, 0.0, 0.0]), (3, [1.0, 1.0, 0.0]), (5, [0.0, 1.0, 0.0])].into();
+        let cells = [(CellKind::Triangle, vec![1, 2, 3]), (CellKind::Triangle, vec![1, 3, 5])];
+        let base = [(CellKind::Line, vec![1, 2])];
+        let text =
+            write_groups(&nodes, &[Group { dim: 2, name: "grid", elements: &cells }, Group { dim: 1, name: "base", elements: &base }]);
+        let m = parse(text.as_bytes(), 2).unwrap();
+        assert_eq!(m.cells.len(), 2);
+        assert_eq!(m.cells[1].tags, vec![1, 3, 5]);
+        assert_eq!(m.cells[1].nodes[2], [0.0, 1.0, 0.0]);
+        let f = parse(text.as_bytes(), 1).unwrap();
+        assert_eq!(f.cells.len(), 1);
+        assert_eq!(f.names.get(&(1, f.cells[0].group.unwrap())).map(String::as_str), Some("base"));
     }
 }

@@ -153,9 +153,9 @@ fn what_does_not_translate_is_named() {
         ),
     );
     assert!(e.contains("processes.loads_process_list[0].python_module") && e.contains("assign_vector_by_direction"), "{e}");
-    // A grid node moved off the lattice: an unstructured grid, named with its file.
-    let e = error("grid", &in_file("column_Grid.mdpa", "  2 0.0250000000 0.0000000000 0.0", "  2 0.0260000000 0.0000000000 0.0"));
-    assert!(e.contains("column_Grid.mdpa") && e.contains("structured"), "{e}");
+    // A grid of elements talus does not take (quadratic triangles), named with its file.
+    let e = error("grid", &in_file("column_Grid.mdpa", "Begin Elements Element2D3N", "Begin Elements Element2D6N"));
+    assert!(e.contains("column_Grid.mdpa") && e.contains("Element2D6N") && e.contains("not an unstructured grid talus takes"), "{e}");
     // A constraint on part of a side.
     let e = error("side", &|file: &str, t: String| {
         if file == "column_Grid.mdpa" { t.replacen("Begin SubModelPartNodes\n        1\n", "Begin SubModelPartNodes\n", 3) } else { t }
@@ -189,5 +189,46 @@ fn the_command_writes_the_case_and_says_what_it_approximated() {
     assert!(out.join("Parts_Column.msh").exists());
     let check = std::process::Command::new(env!("CARGO_BIN_EXE_talus")).arg("check").arg(out.join("case.toml")).output().unwrap();
     assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_kratos_grid_that_is_no_lattice_imports_as_an_unstructured_grid() {
+    // The seed column's grid with one floor node moved 1 mm along the floor (4 % of a cell):
+    // no lattice, so the grid is written as a Gmsh mesh (`grid.mesh`) and the constrained sub
+    // model parts as named groups of its boundary faces. The same nodes are held as on the
+    // lattice import, the body seeds the same points, and twenty steps of the collapse move the
+    // points by less than the node was moved from where the lattice run puts them (a grid
+    // perturbed by δ changes the answer by O(δ)).
+    let dir = scratch("unstructured", |file: &str, t: String| {
+        if file == "column_Grid.mdpa" { t.replace("  2 0.0250000000 0.0000000000 0.0", "  2 0.0260000000 0.0000000000 0.0") } else { t }
+    });
+    let imported = talus::kratos::translate(&dir.join("ProjectParameters.json")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(imported.case.contains("mesh = \"background_grid.msh\""), "{}", imported.case);
+    assert!(
+        imported.case.contains("\"DISPLACEMENT_Bottom\" = \"fixed\"") && imported.case.contains("\"DISPLACEMENT_LeftWall\" = \"slip\"")
+    );
+    let out = dir.join("imported");
+    let path = talus::kratos::write(&imported, &out).unwrap();
+    let overrides = ["solver.end_time=0.02".to_string()];
+    let a = build::<2>(&Case::load(&path, &overrides).unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    let lattice = talus::kratos::translate(&data().join("ProjectParameters.json")).unwrap();
+    let lattice_path = talus::kratos::write(&lattice, &dir.join("lattice")).unwrap();
+    let b = build::<2>(&Case::load(&lattice_path, &overrides).unwrap()).unwrap();
+    assert!(a.model.mesh.structured.is_none() && b.model.mesh.structured.is_some());
+    assert_eq!((a.model.mesh.n_nodes(), a.model.mesh.n_elements()), (b.model.mesh.n_nodes(), b.model.mesh.n_elements()));
+    assert_eq!(a.model.mesh.nodes[1], [0.026, 0.0]);
+    assert_eq!(a.model.fixed, b.model.fixed);
+    assert!(a.particles.x == b.particles.x);
+    let run = |b: talus::case::Built<2>| {
+        let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
+        sim.advance_to(0.02, &mut ()).unwrap();
+        sim.particles
+    };
+    let (pa, pb) = (run(a), run(b));
+    let moved = pb.u.iter().map(|u| u[0].hypot(u[1])).fold(0.0, f64::max);
+    let diff = pa.x.iter().zip(&pb.x).map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1])).fold(0.0, f64::max);
+    eprintln!("largest displacement {moved:.3e} m; unstructured − lattice {diff:.3e} m");
+    assert!(moved > 1e-4 && diff < 1e-3, "{diff} m");
     let _ = std::fs::remove_dir_all(&dir);
 }

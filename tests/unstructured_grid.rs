@@ -240,3 +240,56 @@ fn a_ring_held_on_its_curved_rim_matches_lame_s_solution() {
     }
     assert!(errors[0] / errors[1] > 1.6, "errors {errors:?}");
 }
+
+#[test]
+fn a_3d_ring_on_its_own_tetrahedra_held_on_its_curved_rim_matches_lame_s_solution() {
+    // The quarter ring extruded 0.2 m along z (`tests/data/ring_tet.msh`, tetrahedra of about
+    // 0.1 m: five across the wall) as grid and body, smooth on its box sides x = 0, y = 0 and
+    // both z faces (plane strain), the bore pressed, the curved rim surface "rim" a slip
+    // group: the 2D closed form of `a_ring_held_on_its_curved_rim_matches_lame_s_solution`
+    // again. The RMS radial error is held to 5 % (the 2D triangles at a similar size, 0.045 m,
+    // give 0.75 %; these are twice as coarse and first order at the bore), the rim force
+    // (per unit depth) to 5 %, and the out-of-plane displacement to 2 % of the bore's u_r
+    // (measured: 2.6 %, 1.6 % low, 1.4 % — the unstructured tetrahedra are not symmetric about
+    // the mid-plane).
+    let (a, b, p, depth) = (0.5, 1.0, 1e2, 0.2);
+    let text = held_ring("ring_tet.msh", p)
+        .replace(
+            "[boundary]\nleft = \"slip\"\nbottom = \"slip\"",
+            "[boundary]\nleft = \"slip\"\nfront = \"slip\"\nbottom = \"slip\"\ntop = \"slip\"",
+        )
+        .replace("gravity = [0.0, 0.0]", "gravity = [0.0, 0.0, 0.0]");
+    let built = built::<3>(&text, Path::new("tests/data/ring.toml"));
+    assert_eq!(built.model.slip.len(), 1);
+    let (e, nu) = (1e6, 0.3);
+    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
+    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
+    let exact = |r: f64| ca * (r - b * b / r);
+    let rim_force = -(2.0 * lambda + 4.0 * mu) * ca * b * depth;
+    let sim = run(built, 1.0);
+    let ps = &sim.particles;
+    let (mut num, mut den, mut uz) = (0.0, 0.0, 0.0f64);
+    for i in 0..ps.len() {
+        let x0: [f64; 3] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
+        let r = x0[0].hypot(x0[1]);
+        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
+        num += ps.volume0[i] * (ur - exact(r)).powi(2);
+        den += ps.volume0[i] * exact(r).powi(2);
+        uz = uz.max(ps.u[i][2].abs());
+    }
+    let err = (num / den).sqrt();
+    let f = sim.stepper.plane_forces()[0];
+    eprintln!(
+        "tetrahedra: {} points, RMS radial error {err:.3e}; rim force ({:.4}, {:.4}, {:.2e}) N against {rim_force:.4}; |u_z| {:.2e} of u(a)",
+        ps.len(),
+        f[0],
+        f[1],
+        f[2],
+        uz / exact(a)
+    );
+    assert!(err < 0.05, "RMS radial error {err}");
+    for k in 0..2 {
+        assert!((f[k] - rim_force).abs() < 0.05 * rim_force, "rim force {f:?} against {rim_force}");
+    }
+    assert!(uz < 0.02 * exact(a), "out-of-plane displacement {uz}");
+}

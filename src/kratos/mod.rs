@@ -2,13 +2,16 @@
 //! files and its materials JSON) translated into a talus case file and Gmsh meshes of its bodies.
 //!
 //! What translates:
-//! - the background grid, when it is a uniform lattice talus can build ([`grid`]);
+//! - the background grid: a uniform lattice talus can build as its structured grid ([`grid`]),
+//!   any other grid of one linear element kind as an unstructured grid (`grid.mesh`, its
+//!   elements written as a Gmsh mesh: [`unstructured`]);
 //! - each material's model part as a `shape = "mesh"` body (its elements written as a `.msh`),
 //!   with Kratos' `MATERIAL_POINTS_PER_ELEMENT` as the points per element;
 //! - the laws: `HenckyMCPlastic…` (and their `UP` twins) → `mohr_coulomb` (friction and
 //!   dilatancy angles from radians), linear-elastic and Neo-Hookean laws → `neo_hookean`;
-//! - `assign_vector_variable_process` on DISPLACEMENT of grid sub model parts that are whole sides
-//!   of the grid: all components fixed → `fixed`, the normal one → `slip`;
+//! - `assign_vector_variable_process` on DISPLACEMENT of grid sub model parts — whole sides of a
+//!   lattice, or on an unstructured grid the boundary faces whose nodes the part holds (a named
+//!   group of the mesh): all components fixed → `fixed`, the normal one → `slip`;
 //!   `apply_mpm_slip_boundary_process` → `slip`;
 //! - gravity (`assign_gravity_to_material_point_process`), the time step and end time, the scheme
 //!   (newmark, bossak, quasi-static), `pressure_dofs` → the mixed formulation, Newton's iteration
@@ -20,6 +23,7 @@
 
 pub mod grid;
 pub mod mdpa;
+pub mod unstructured;
 
 use crate::gmsh::CellKind;
 use crate::grid::Diagonal;
@@ -78,16 +82,17 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
     // The background grid.
     let grid_file = mdpa_path(dir, p.need_str("solver_settings.grid_model_import_settings.input_filename")?);
     let grid_mdpa = mdpa::read(&grid_file)?;
-    let lattice = grid::lattice(&grid_mdpa, dim).map_err(|m| {
-        format!(
-            "{}: {m} (talus builds structured background grids only; key solver_settings.grid_model_import_settings of {})",
-            grid_file.display(),
-            p.name
-        )
-    })?;
-
-    let sides = crate::math::dim::all_side_names(dim);
-    let condition = boundary(&p, &grid_mdpa, &lattice, &grid_file)?;
+    let background = match grid::lattice(&grid_mdpa, dim) {
+        Ok(lattice) => Background::Lattice(lattice),
+        Err(why) => Background::Mesh(unstructured::mesh_grid(&grid_mdpa, dim).map_err(|m| {
+            format!(
+                "{}: {why}, and not an unstructured grid talus takes: {m} (key solver_settings.grid_model_import_settings of {})",
+                grid_file.display(),
+                p.name
+            )
+        })?),
+    };
+    let (condition, groups) = boundary(&p, &grid_mdpa, &background, dim, &grid_file)?;
     let gravity = gravity(&p, dim)?;
     let (materials, bodies, meshes) = materials_and_bodies(&p, dir, dim, mixed, &mut notes)?;
 
@@ -98,22 +103,40 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
         let _ = writeln!(case, "# note: {n}");
     }
     let _ = writeln!(case, "title = {:?}", format!("{title} (imported from Kratos MPM)"));
-    let _ = writeln!(
-        case,
-        "\n[grid]\nmin = {:?}\nmax = {:?}\ncell_size = {:?}\nelement = \"{}\"",
-        lattice.min, lattice.max, lattice.cell_size, lattice.element
-    );
-    if let Some(d) = lattice.diagonal {
-        let name = match d {
-            Diagonal::Right => "right",
-            Diagonal::Left => "left",
-            Diagonal::Alternate => "alternate",
-        };
-        let _ = writeln!(case, "diagonal = \"{name}\"");
-    }
-    let _ = writeln!(case, "\n[boundary]");
-    for s in &sides {
-        let _ = writeln!(case, "{s} = \"{}\"", condition[s]);
+    let mut meshes = meshes;
+    match &background {
+        Background::Lattice(lattice) => {
+            let _ = writeln!(
+                case,
+                "\n[grid]\nmin = {:?}\nmax = {:?}\ncell_size = {:?}\nelement = \"{}\"",
+                lattice.min, lattice.max, lattice.cell_size, lattice.element
+            );
+            if let Some(d) = lattice.diagonal {
+                let name = match d {
+                    Diagonal::Right => "right",
+                    Diagonal::Left => "left",
+                    Diagonal::Alternate => "alternate",
+                };
+                let _ = writeln!(case, "diagonal = \"{name}\"");
+            }
+            let _ = writeln!(case, "\n[boundary]");
+            for (s, c) in &condition {
+                let _ = writeln!(case, "{s} = \"{c}\"");
+            }
+        }
+        Background::Mesh(grid) => {
+            let file = "background_grid.msh";
+            let _ = writeln!(case, "\n[grid]\nmesh = \"{file}\"     # Kratos' grid {}, not a lattice", grid_file.display());
+            let mut parts = vec![crate::gmsh::Group { dim, name: "grid", elements: &grid.cells }];
+            for (name, faces) in &groups {
+                parts.push(crate::gmsh::Group { dim: dim - 1, name, elements: faces });
+            }
+            meshes.push((file.to_string(), crate::gmsh::write_groups(&grid_mdpa.nodes, &parts)));
+            let _ = writeln!(case, "\n[boundary.groups]");
+            for (s, c) in &condition {
+                let _ = writeln!(case, "{s:?} = \"{c}\"");
+            }
+        }
     }
     let _ = writeln!(case, "\n[loads]\ngravity = {gravity:?}");
     case.push_str(&materials);
@@ -138,12 +161,15 @@ pub fn translate(project: &Path) -> Result<Imported, String> {
 fn boundary(
     p: &Project,
     grid_mdpa: &mdpa::Mdpa,
-    lattice: &grid::Lattice,
+    background: &Background,
+    dim: usize,
     grid_file: &Path,
-) -> Result<BTreeMap<&'static str, &'static str>, String> {
-    let dim = lattice.min.len();
-    let sides = crate::math::dim::all_side_names(dim);
-    let mut condition: BTreeMap<&str, &str> = sides.iter().map(|s| (*s, "free")).collect();
+) -> Result<(Conditions, FaceGroups), String> {
+    let mut condition: BTreeMap<String, &str> = BTreeMap::new();
+    let mut groups = Vec::new();
+    if let Background::Lattice(_) = background {
+        condition = crate::math::dim::all_side_names(dim).iter().map(|s| (s.to_string(), "free")).collect();
+    }
     for (i, proc) in p.processes("constraints_process_list").iter().enumerate() {
         let key = format!("processes.constraints_process_list[{i}]");
         let module = proc.get("python_module").and_then(Value::as_str).unwrap_or("");
@@ -157,12 +183,24 @@ fn boundary(
                 p.err(&format!("{key}.Parameters.model_part_name"), &format!("\"{part}\" is no sub model part of {}", grid_file.display()))
             })?
             .nodes;
-        let (side, normal) = whole_side(grid_mdpa, lattice, nodes).ok_or_else(|| {
-            p.err(
-                &format!("{key}.Parameters.model_part_name"),
-                &format!("\"{part}\" is not one whole side of the grid (talus constrains whole sides)"),
-            )
-        })?;
+        let (side, normal) = match background {
+            Background::Lattice(lattice) => {
+                let (side, axis) = whole_side(grid_mdpa, lattice, nodes).ok_or_else(|| {
+                    p.err(
+                        &format!("{key}.Parameters.model_part_name"),
+                        &format!("\"{part}\" is not one whole side of the grid (talus constrains whole sides)"),
+                    )
+                })?;
+                (side.to_string(), Some(axis))
+            }
+            Background::Mesh(grid) => {
+                let (faces, axis) = grid
+                    .faces_of(grid_mdpa, nodes, dim)
+                    .map_err(|m| p.err(&format!("{key}.Parameters.model_part_name"), &format!("\"{part}\": {m}")))?;
+                groups.push((local.to_string(), faces));
+                (local.to_string(), axis)
+            }
+        };
         let cond = match module {
             "assign_vector_variable_process" => {
                 let var = params.get("variable_name").and_then(Value::as_str).unwrap_or("");
@@ -188,12 +226,12 @@ fn boundary(
                 let fixed: Vec<bool> = (0..dim).map(|c| constrained.get(c) == Some(&true)).collect();
                 if fixed.iter().all(|&f| f) {
                     "fixed"
-                } else if fixed.iter().enumerate().all(|(c, &f)| f == (c == normal)) {
+                } else if fixed.iter().enumerate().all(|(c, &f)| f == (Some(c) == normal)) {
                     "slip"
                 } else {
                     return Err(p.err(
                         &format!("{key}.Parameters.constrained"),
-                        &format!("{constrained:?} on side {side}: talus fixes all components or the normal one"),
+                        &format!("{constrained:?} on {side}: talus fixes all components, or the normal one of a side along an axis"),
                     ));
                 }
             }
@@ -210,8 +248,20 @@ fn boundary(
         let module = proc.get("python_module").and_then(Value::as_str).unwrap_or("?");
         return Err(p.err("processes.loads_process_list[0].python_module", &format!("\"{module}\": loads are not imported yet")));
     }
-    Ok(condition)
+    Ok((condition, groups))
 }
+
+/// The grid as talus will build it.
+enum Background {
+    Lattice(grid::Lattice),
+    Mesh(unstructured::MeshGrid),
+}
+
+/// Each side's or group's condition.
+type Conditions = BTreeMap<String, &'static str>;
+
+/// An unstructured grid's constrained groups: name and boundary faces.
+type FaceGroups = Vec<(String, Vec<(CellKind, Vec<usize>)>)>;
 
 /// Gravity from the gravity processes.
 fn gravity(p: &Project, dim: usize) -> Result<Vec<f64>, String> {
