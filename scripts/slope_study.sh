@@ -4,7 +4,10 @@
 # c_u2 = λ c_u1 in the foundation — loaded by gravity increasing quasi-statically until it fails
 # (for φ = 0 the gravity factor at failure is the factor of safety). λ = 1 (deep circle,
 # F = 1.448) and λ = 2 (toe circle in the embankment, F = 2.032), cells of H/10 and H/20.
-#   scripts/slope_study.sh            # the six runs (about 25 min on 2 cores)
+# Beside the structured grids, the same slope on unstructured Gmsh quadrilaterals fitted to it
+# (cases/slope_undrained_gmsh.toml: about H/11; the H/20-like mesh is written by
+# scripts/make_slope_mesh.py when the gmsh Python wheel is installed, else those rows are left out).
+#   scripts/slope_study.sh            # the ten runs (about 35 min on 2 cores)
 #   scripts/slope_study.sh 1          # λ = 1 only
 # Runs already done are not repeated. Output: out/slope/; the table: docs/study/slope.md.
 set -euo pipefail
@@ -23,6 +26,7 @@ runs() {
     for n in 10 20; do
       echo "$lam $n quad"
       if [ "$lam" = 1 ]; then echo "$lam $n triangle"; fi
+      echo "$lam $n gmsh"
     done
   done
 }
@@ -30,10 +34,21 @@ runs | while read -r lam n el; do
   h=$(awk -v n="$n" 'BEGIN { printf "%.4f", 10 / n }')
   name="lambda$lam-H$n-$el"
   if [ -f "$OUT/$name/summary.json" ]; then echo "== $name: done"; continue; fi
+  case=cases/slope_undrained.toml
+  grid=(--set "grid.cell_size=$h" --set "grid.element=\"$el\"")
+  if [ "$el" = gmsh ]; then
+    # The committed mesh (about H/11), or a finer one written here (about H/22).
+    case=cases/slope_undrained_gmsh.toml
+    grid=()
+    if [ "$n" = 20 ]; then
+      mesh="$OUT/slope_quad_h20.msh"
+      [ -f "$mesh" ] || python3 scripts/make_slope_mesh.py 1.0 "$mesh" || { echo "== $name: no gmsh wheel, left out"; continue; }
+      grid=(--set "grid.mesh=\"../$mesh\"" --set "bodies.0.file=\"../$mesh\"")
+    fi
+  fi
   echo "== $name (cells $h m)"
   # The run ends when the slope fails (no equilibrium at a larger gravity): a non-zero exit.
-  $T run cases/slope_undrained.toml --out "$OUT/$name" --quiet --overwrite ${THREADS:+--threads $THREADS} \
-    --set "grid.cell_size=$h" --set "grid.element=\"$el\"" \
+  $T run "$case" --out "$OUT/$name" --quiet --overwrite ${THREADS:+--threads $THREADS} "${grid[@]}" \
     --set "materials.foundation.cohesion=$(awk -v l="$lam" 'BEGIN { print 50e3 * l }')" \
     2>&1 | grep -v '^warning' | tail -n 2 || true
 done
@@ -55,14 +70,16 @@ done
   echo "*Knee*: the factor ending the first step over which the largest displacement u grows 20× faster"
   echo "with the factor than over the first step; *collapse*: the last factor with equilibrium (– : none"
   echo "lost by 2.6). References: λ = 1, F = 1.448; λ = 2, F = 2.032 (Griffiths & Lane; code_aster's"
-  echo "SSNP507 gets 1.46 and 2.05 by strength reduction)."
+  echo "SSNP507 gets 1.46 and 2.05 by strength reduction). Rows *gmsh*: unstructured Gmsh quadrilaterals"
+  echo "fitted to the slope (cases/slope_undrained_gmsh.toml; scripts/make_slope_mesh.py, elements of about"
+  echo "0.88 and 0.46 m, listed as H/10 and H/20), 4 points at each element's Gauss points."
   echo
   echo "| λ | element | cells | points | u at 1.0 (m) | u at 1.4 | knee F | knee / ref | collapse F | reference | steps | Newton iterations | cuts | wall s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   val() { grep -m1 "\"$1\":" "$2" | sed 's/.*: //; s/,$//'; }
   for lam in 1 2; do
     ref=$([ "$lam" = 1 ] && echo 1.448 || echo 2.032)
-    for key in 10-quad 20-quad 10-triangle 20-triangle; do
+    for key in 10-quad 20-quad 10-triangle 20-triangle 10-gmsh 20-gmsh; do
       n=${key%-*}; el=${key#*-}
       d="$OUT/lambda$lam-H$key"
       [ -f "$d/summary.json" ] || continue

@@ -469,6 +469,8 @@ fn unstructured_grid_errors_name_key_and_value() {
     bad(column(box_grid, "[boundary.groups]\nbase = \"slip\"", rect), &["boundary.groups.base", "unstructured grid"]);
     let mesh_body = "shape = \"mesh\"\nfile = \"column_grid_coarse.msh\"\ngroups = [\"rock\"]";
     bad(column(ok, "", mesh_body), &["bodies[0].groups[0]", "\"rock\"", "it has: soil, air"]);
+    let traction = "[[loads.tractions]]\nside = \"top\"\ntraction = [0.0, -1e3]";
+    bad(column(ok, traction, rect), &["loads.tractions[0].side", "unstructured grid"]);
     // The ring's rim is curved: friction needs a straight group; its bore is a hole, outside
     // the grid's elements.
     let ring = "mesh = \"ring_tri.msh\"";

@@ -394,6 +394,13 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Tractions on the grid's sides.
     for (i, tr) in s.loads.tractions.iter().enumerate() {
         let key = |k: &str| format!("loads.tractions[{i}].{k}");
+        // The nodal loads below take each side node's share as one cell's width: a lattice's.
+        c.require(
+            g.mesh.is_none(),
+            &key("side"),
+            &tr.side,
+            "loads a side of a box grid; on an unstructured grid load the body's boundary instead ([[loads.surface]])",
+        )?;
         let names = crate::math::dim::all_side_names(D);
         c.require(names.contains(&tr.side.as_str()), &key("side"), &tr.side, &format!("must be one of {names:?}"))?;
         let traction: [f64; D] = c.vector(&key("traction"), &tr.traction)?;
@@ -423,7 +430,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         let hi: [f64; D] = c.vector(&key("max"), &r.max)?;
         c.require((0..D).all(|k| hi[k] >= lo[k]), &key("max"), &r.max, "must not be below min along any axis")?;
         let meets = (0..D).all(|k| hi[k] >= gmin[k] && lo[k] <= gmax[k]);
-        c.require(meets, &key("min"), &r.min, &format!("the box lies outside the grid [{:?}, {:?}]", g.min, g.max))?;
+        c.require(meets, &key("min"), &r.min, &format!("the box lies outside the grid [{gmin:?}, {gmax:?}]"))?;
         let velocity: [f64; D] = c.velocity(&key("velocity"), &r.velocity)?;
         let follows: [bool; D] = match (r.contact, r.normal) {
             (ContactName::Stick, None) => [true; D],
