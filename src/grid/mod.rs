@@ -47,6 +47,9 @@ pub struct Mesh<const D: usize> {
     /// Named groups of boundary nodes with their normals (an unstructured mesh's; see
     /// [`unstructured`]).
     pub groups: Vec<unstructured::NodeGroup<D>>,
+    /// Each node's local cell size, the largest of its elements' (an unstructured mesh's; empty
+    /// on a structured grid, whose cells are all [`Self::characteristic_size`]).
+    node_size: Vec<f64>,
     simplex: Vec<SimplexGeometry<D>>,
     locator: Locator<D>,
     /// Structured grid description, when the mesh was generated as one.
@@ -74,6 +77,14 @@ impl<const D: usize> Mesh<D> {
         assert_eq!(kind.dim(), D, "a {} mesh in {D} dimensions", kind.name());
         let mut m = Self::with(kind, nodes, conn, sides, None);
         m.locator = Locator::bins(&m);
+        let mut size = vec![0.0f64; m.n_nodes()];
+        for e in 0..m.n_elements() {
+            let s = m.cell_size_of(e);
+            for &n in m.element(e) {
+                size[n as usize] = size[n as usize].max(s);
+            }
+        }
+        m.node_size = size;
         m
     }
 
@@ -89,6 +100,7 @@ impl<const D: usize> Mesh<D> {
             periods: [None; D],
             sides,
             groups: Vec::new(),
+            node_size: Vec::new(),
             simplex: Vec::new(),
             locator: structured.map_or(Locator::None, Locator::Structured),
             structured,
@@ -398,12 +410,28 @@ impl<const D: usize> Mesh<D> {
     /// counting a split cube's simplices as one cell (2 triangles, 6 tetrahedra).
     pub fn characteristic_size(&self) -> f64 {
         let total: f64 = (0..self.n_elements()).map(|e| self.element_measure(e)).sum();
-        let per_cell = match self.kind {
+        let mean = total / self.n_elements() as f64 * self.elements_per_cell();
+        if D == 2 { mean.sqrt() } else { mean.cbrt() }
+    }
+
+    /// Elements of the kind that make one square or cube cell (2 triangles, 6 tetrahedra).
+    fn elements_per_cell(&self) -> f64 {
+        match self.kind {
             ElementKind::Tri3 => 2.0,
             ElementKind::Tet4 => 6.0,
             _ => 1.0,
-        };
-        let mean = total / self.n_elements() as f64 * per_cell;
-        if D == 2 { mean.sqrt() } else { mean.cbrt() }
+        }
+    }
+
+    /// Element e's cell size: the side of the square or cube of its measure times
+    /// [`Self::elements_per_cell`].
+    fn cell_size_of(&self, e: usize) -> f64 {
+        (self.element_measure(e) * self.elements_per_cell()).powf(1.0 / D as f64)
+    }
+
+    /// The cell size around node i: the largest of its elements' on an unstructured mesh (a
+    /// graded mesh's local size), [`Self::characteristic_size`] on a structured grid.
+    pub fn local_size(&self, i: usize) -> f64 {
+        self.node_size.get(i).copied().unwrap_or_else(|| self.characteristic_size())
     }
 }

@@ -267,6 +267,14 @@ mod tests {
         assert_eq!((g.normals[0], g.normals[2]), ([1.0, 0.0], [0.0, 1.0]));
         assert_eq!(NodeGroup::<2>::axis_of(&g.normals[0]), Some((0, 1.0)));
         assert_eq!(NodeGroup::<2>::axis_of(&g.normals[1]), None);
+        // Each node's local cell size: two triangles of a unit square make a cell of 1 m; a 2 m
+        // × 1 m rectangle beside it, split likewise, cells of √2 m (its nodes and the shared ones).
+        assert!((0..4).all(|i| (m.local_size(i) - 1.0).abs() < 1e-15));
+        let wide = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [3.0, 0.0], [3.0, 1.0]];
+        let g = mesh::<2>(ElementKind::Tri3, wide, vec![0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2], &[]).unwrap();
+        let sizes: Vec<f64> = (0..6).map(|i| g.local_size(i)).collect();
+        let r2 = 2f64.sqrt();
+        assert!(sizes.iter().zip([1.0, r2, r2, 1.0, r2, r2]).all(|(a, b)| (a - b).abs() < 1e-15), "{sizes:?}");
         // A face inside the mesh, and a flat element, are refused.
         let inner = vec![("inner".to_string(), vec![vec![0, 2]])];
         let e = mesh::<2>(ElementKind::Tri3, m.nodes.clone(), vec![0, 1, 2, 0, 2, 3], &inner).unwrap_err();

@@ -212,10 +212,12 @@ impl<const D: usize> Model<D> {
         }
         out.body.resize(nn, NONE);
         // The nodes within half a cell of the box: its faces are then represented by the nearest
-        // node planes, to within half a cell, as they move through the grid.
-        let reach = (0.5 - 1e-6) * self.mesh.characteristic_size();
+        // node planes, to within half a cell, as they move through the grid (the local cell on a
+        // graded unstructured mesh).
+        let uniform = self.mesh.structured.map(|_| self.mesh.characteristic_size());
         for (b, body) in self.rigid.iter().enumerate() {
             for (i, x) in self.mesh.nodes.iter().enumerate() {
+                let reach = (0.5 - 1e-6) * uniform.unwrap_or_else(|| self.mesh.local_size(i));
                 if !body.covers(x, t, reach) {
                     continue;
                 }
