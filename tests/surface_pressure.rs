@@ -3,7 +3,7 @@
 //! thick-walled cylinder (a quarter ring, a polygon) against Lamé's solution, converging with h.
 
 mod common;
-use common::simulation;
+use common::{pressed_mesh_ring, radial_rms, simulation};
 use talus::simulation::{Status, StepObserver};
 use talus::step::StepReport;
 
@@ -210,20 +210,6 @@ fn lame(a: f64, b: f64, p: f64) -> impl Fn(f64) -> f64 {
     move |r| (1.0 + nu) / e * ((1.0 - 2.0 * nu) * ca * r + cb / r)
 }
 
-/// The volume-weighted RMS error of the points' radial displacement (about the z axis) against
-/// `exact`.
-fn radial_rms<const D: usize>(ps: &talus::particles::Particles<D>, exact: &dyn Fn(f64) -> f64) -> f64 {
-    let (mut num, mut den) = (0.0, 0.0);
-    for i in 0..ps.len() {
-        let x0: [f64; D] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
-        let r = x0[0].hypot(x0[1]);
-        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-        num += ps.volume0[i] * (ur - exact(r)).powi(2);
-        den += ps.volume0[i] * exact(r).powi(2);
-    }
-    (num / den).sqrt()
-}
-
 /// The RMS radial error against [`lame`] after one quasi-static step of a case built from
 /// `text` (read as if it lay in tests/data), and the number of points.
 fn lame_error(text: &str, (a, b, p): (f64, f64, f64)) -> (f64, usize) {
@@ -359,32 +345,8 @@ front = "slip"
 bottom = "slip"
 top = "slip"
 
-[loads]
-gravity = [0.0, 0.0, 0.0]
-
-[[loads.surface]]
-body = "ring"
-group = "bore"
-pressure = {p}
-
-[materials.steel]
-model = "neo_hookean"
-density = 1000.0
-youngs_modulus = 1e6
-poisson_ratio = 0.3
-
-[[bodies]]
-name = "ring"
-shape = "mesh"
-file = "ring_tet.msh"
-material = "steel"
-
-[solver]
-time_scheme = "quasi_static"
-dt = 1.0
-end_time = 1.0
-rel_tol = 1e-10
-"#
+{}"#,
+        pressed_mesh_ring(3, "ring_tet.msh", p)
     );
     let case = talus::case::Case::from_str(&text, std::path::Path::new("tests/data/ring.toml"), &[]).unwrap();
     let built = talus::case::build::<3>(&case).unwrap_or_else(|e| panic!("{e}"));

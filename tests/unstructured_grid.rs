@@ -5,6 +5,7 @@
 
 mod common;
 use common::self_weight::{H0, RHO, W, exact_u};
+use common::{pressed_mesh_ring, radial_rms};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use talus::gmsh::CellKind;
@@ -149,46 +150,10 @@ fn a_column_on_an_unstructured_grid_settles_to_the_exact_self_weight_solution() 
 /// The quarter ring a = 0.5 ≤ r ≤ b = 1 m (`tests/data/ring_tri*.msh`) as both grid and body
 /// (the grid fits the body), under an inner pressure p on the group "bore", smooth on x = 0 and
 /// y = 0 (the box's sides), its rim r = b a curved slip group "rim": u_r(b) = 0.
-fn held_ring(file: &str, p: f64) -> String {
-    format!(
-        r#"
-[grid]
-mesh = "{file}"
-
-[boundary]
-left = "slip"
-bottom = "slip"
-
-[boundary.groups]
-rim = "slip"
-
-[loads]
-gravity = [0.0, 0.0]
-
-[[loads.surface]]
-body = "ring"
-group = "bore"
-pressure = {p}
-
-[materials.steel]
-model = "neo_hookean"
-density = 1000.0
-youngs_modulus = 1e6
-poisson_ratio = 0.3
-
-[[bodies]]
-name = "ring"
-shape = "mesh"
-file = "{file}"
-material = "steel"
-
-[solver]
-time_scheme = "quasi_static"
-dt = 1.0
-end_time = 1.0
-rel_tol = 1e-10
-"#
-    )
+fn held_ring<const D: usize>(file: &str, p: f64) -> String {
+    let sides =
+        if D == 2 { "left = \"slip\"\nbottom = \"slip\"" } else { "left = \"slip\"\nfront = \"slip\"\nbottom = \"slip\"\ntop = \"slip\"" };
+    format!("[grid]\nmesh = \"{file}\"\n\n[boundary]\n{sides}\n\n[boundary.groups]\nrim = \"slip\"\n{}", pressed_mesh_ring(D, file, p))
 }
 
 #[test]
@@ -206,7 +171,7 @@ fn a_ring_held_on_its_curved_rim_matches_lame_s_solution() {
     let rim_force = -(2.0 * lambda + 4.0 * mu) * ca * b;
     let mut errors = Vec::new();
     for file in ["ring_tri.msh", "ring_tri_fine.msh"] {
-        let built = built::<2>(&held_ring(file, p), Path::new("tests/data/ring.toml"));
+        let built = built::<2>(&held_ring::<2>(file, p), Path::new("tests/data/ring.toml"));
         let surfaces: Vec<&str> = built.model.slip.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(surfaces, ["rim"]);
         let rim = &built.model.slip[0];
@@ -220,15 +185,7 @@ fn a_ring_held_on_its_curved_rim_matches_lame_s_solution() {
         let mut sim = Simulation::new(built.model, built.particles, built.settings, built.control.step_control());
         sim.advance_to(1.0, &mut ()).unwrap();
         let ps = &sim.particles;
-        let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..ps.len() {
-            let x0 = [ps.x[i][0] - ps.u[i][0], ps.x[i][1] - ps.u[i][1]];
-            let r = x0[0].hypot(x0[1]);
-            let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-            num += ps.volume0[i] * (ur - exact(r)).powi(2);
-            den += ps.volume0[i] * exact(r).powi(2);
-        }
-        let err = (num / den).sqrt();
+        let err = radial_rms(ps, &exact);
         let f = sim.stepper.plane_forces()[0];
         eprintln!(
             "{file}: {} points, RMS radial error {err:.3e}; rim force ({:.4}, {:.4}) N/m against {rim_force:.4}",
@@ -253,13 +210,7 @@ fn a_3d_ring_on_its_own_tetrahedra_held_on_its_curved_rim_matches_lame_s_solutio
     // (measured: 2.6 %, 1.6 % low, 1.4 % — the unstructured tetrahedra are not symmetric about
     // the mid-plane).
     let (a, b, p, depth) = (0.5, 1.0, 1e2, 0.2);
-    let text = held_ring("ring_tet.msh", p)
-        .replace(
-            "[boundary]\nleft = \"slip\"\nbottom = \"slip\"",
-            "[boundary]\nleft = \"slip\"\nfront = \"slip\"\nbottom = \"slip\"\ntop = \"slip\"",
-        )
-        .replace("gravity = [0.0, 0.0]", "gravity = [0.0, 0.0, 0.0]");
-    let built = built::<3>(&text, Path::new("tests/data/ring.toml"));
+    let built = built::<3>(&held_ring::<3>("ring_tet.msh", p), Path::new("tests/data/ring.toml"));
     assert_eq!(built.model.slip.len(), 1);
     let (e, nu) = (1e6, 0.3);
     let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
@@ -268,16 +219,8 @@ fn a_3d_ring_on_its_own_tetrahedra_held_on_its_curved_rim_matches_lame_s_solutio
     let rim_force = -(2.0 * lambda + 4.0 * mu) * ca * b * depth;
     let sim = run(built, 1.0);
     let ps = &sim.particles;
-    let (mut num, mut den, mut uz) = (0.0, 0.0, 0.0f64);
-    for i in 0..ps.len() {
-        let x0: [f64; 3] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
-        let r = x0[0].hypot(x0[1]);
-        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
-        num += ps.volume0[i] * (ur - exact(r)).powi(2);
-        den += ps.volume0[i] * exact(r).powi(2);
-        uz = uz.max(ps.u[i][2].abs());
-    }
-    let err = (num / den).sqrt();
+    let err = radial_rms(ps, &exact);
+    let uz = ps.u.iter().map(|u| u[2].abs()).fold(0.0, f64::max);
     let f = sim.stepper.plane_forces()[0];
     eprintln!(
         "tetrahedra: {} points, RMS radial error {err:.3e}; rim force ({:.4}, {:.4}, {:.2e}) N against {rim_force:.4}; |u_z| {:.2e} of u(a)",

@@ -176,3 +176,54 @@ pub mod self_weight {
         s
     }
 }
+
+/// What follows a case's `[grid]` and `[boundary]` tables for a quarter ring pressed from its
+/// bore (tests/surface_pressure.rs, tests/unstructured_grid.rs): no gravity, the pressure `p` on
+/// the physical group "bore" of the Gmsh mesh body `file`, steel of E = 1 MPa, ν = 0.3, one
+/// quasi-static step, in D dimensions.
+pub fn pressed_mesh_ring(d: usize, file: &str, p: f64) -> String {
+    let gravity = vec!["0.0"; d].join(", ");
+    format!(
+        r#"
+[loads]
+gravity = [{gravity}]
+
+[[loads.surface]]
+body = "ring"
+group = "bore"
+pressure = {p}
+
+[materials.steel]
+model = "neo_hookean"
+density = 1000.0
+youngs_modulus = 1e6
+poisson_ratio = 0.3
+
+[[bodies]]
+name = "ring"
+shape = "mesh"
+file = "{file}"
+material = "steel"
+
+[solver]
+time_scheme = "quasi_static"
+dt = 1.0
+end_time = 1.0
+rel_tol = 1e-10
+"#
+    )
+}
+
+/// The volume-weighted RMS error of the points' radial displacement (about the z axis) against
+/// `exact`, a function of the reference radius.
+pub fn radial_rms<const D: usize>(ps: &Particles<D>, exact: &dyn Fn(f64) -> f64) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for i in 0..ps.len() {
+        let x0: [f64; D] = std::array::from_fn(|k| ps.x[i][k] - ps.u[i][k]);
+        let r = x0[0].hypot(x0[1]);
+        let ur = (ps.u[i][0] * x0[0] + ps.u[i][1] * x0[1]) / r;
+        num += ps.volume0[i] * (ur - exact(r)).powi(2);
+        den += ps.volume0[i] * exact(r).powi(2);
+    }
+    (num / den).sqrt()
+}
