@@ -420,10 +420,12 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
     let end = run.control.end_time;
     let mut state = checkpoint::Progress { next_snapshot: 1, ..Default::default() };
 
+    // Computed once: it reads the case's mesh files.
+    let fingerprint = case.fingerprint();
     if opts.resume {
         let shown = ck_path.display();
         let ck = checkpoint::read::<D>(&ck_path).map_err(anyhow::Error::msg)?;
-        if ck.fingerprint != case.fingerprint() {
+        if ck.fingerprint != fingerprint {
             bail!(
                 "{}: the case (with its --set overrides) differs from the one that wrote {shown}; resume needs the same case",
                 case.file()
@@ -513,7 +515,7 @@ fn run_in<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Pro
             crate::output::steps::write(&out.path("steps.csv"), &run.sim.log).context("writing steps.csv")?;
             if run.control.checkpoint {
                 let index = serde_json::to_string(&out.index)?;
-                checkpoint::write(&ck_path, case.fingerprint(), &run.sim.state(), &state, &run.sim.particles, &index)
+                checkpoint::write(&ck_path, fingerprint, &run.sim.state(), &state, &run.sim.particles, &index)
                     .context("writing checkpoint.bin")?;
             }
             last_checkpoint = Instant::now();

@@ -318,3 +318,24 @@ end_time = 6.0
 [output]
 every = 1.0
 "#;
+
+#[test]
+fn a_mesh_file_edited_between_runs_makes_another_case() {
+    // The checkpoint's fingerprint covers the Gmsh files a case names (its grid's and mesh
+    // bodies'), not only its text: editing a mesh between a run and its resume is refused.
+    let dir = tmp("mesh-fingerprint");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    std::fs::copy("cases/ring_held_on_rim.toml", dir.join("ring.toml")).unwrap();
+    std::fs::copy("cases/meshes/quarter_ring.msh", dir.join("meshes/quarter_ring.msh")).unwrap();
+    let fp = || Case::load(&dir.join("ring.toml"), &[]).unwrap().fingerprint();
+    let before = fp();
+    assert_eq!(fp(), before, "the same files give the same fingerprint");
+    let mesh = dir.join("meshes/quarter_ring.msh");
+    let text = std::fs::read_to_string(&mesh).unwrap();
+    // One node moved by a micrometre: the case text is unchanged.
+    let edited = text.replacen("0.5 0 0", "0.500001 0 0", 1);
+    assert_ne!(edited, text);
+    std::fs::write(&mesh, edited).unwrap();
+    assert_ne!(fp(), before, "an edited mesh must change the fingerprint");
+    let _ = std::fs::remove_dir_all(&dir);
+}

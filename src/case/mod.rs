@@ -66,14 +66,26 @@ impl Case {
         self.path.display().to_string()
     }
 
-    /// A short stable hash (FNV-1a) of the resolved case without `solver.end_time`, to check a
-    /// resume: a run may be continued to a later end time, nothing else may change.
+    /// A short stable hash (FNV-1a) of the resolved case without `solver.end_time`, and of the
+    /// bytes of the Gmsh files it names (the grid's and mesh bodies'), to check a resume: a run
+    /// may be continued to a later end time, nothing else may change.
     pub fn fingerprint(&self) -> u64 {
         let mut t: toml::Table = self.resolved.parse().unwrap_or_default();
         if let Some(toml::Value::Table(s)) = t.get_mut("solver") {
             s.remove("end_time");
         }
         let text = toml::to_string(&t).unwrap_or_default();
-        text.bytes().fold(0xcbf29ce484222325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+        let fnv = |h: u64, bytes: &[u8]| bytes.iter().fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3));
+        let mut h = fnv(0xcbf29ce484222325u64, text.as_bytes());
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        let bodies = self.spec.bodies.iter().filter_map(|b| match b {
+            schema::BodySpec::Mesh { file, .. } => Some(file),
+            _ => None,
+        });
+        for file in self.spec.grid.mesh.iter().chain(bodies) {
+            // A file that cannot be read fails the build; here it hashes as empty.
+            h = fnv(h, &std::fs::read(dir.join(file)).unwrap_or_default());
+        }
+        h
     }
 }
