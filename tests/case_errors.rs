@@ -471,6 +471,10 @@ fn unstructured_grid_errors_name_key_and_value() {
     bad(column(ok, "", mesh_body), &["bodies[0].groups[0]", "\"rock\"", "it has: soil, air"]);
     let traction = "[[loads.tractions]]\nside = \"top\"\ntraction = [0.0, -1e3]";
     bad(column(ok, traction, rect), &["loads.tractions[0].side", "unstructured grid"]);
+    let lid = "[[loads.tractions]]\ngroup = \"lid\"\npressure = 1e3";
+    bad(column(ok, lid, rect), &["loads.tractions[0].group", "\"lid\"", "it has: base"]);
+    let both = "[[loads.tractions]]\ngroup = \"base\"\npressure = 1e3\ntraction = [0.0, 1.0]";
+    bad(column(ok, both, rect), &["loads.tractions[0].traction", "either traction or pressure"]);
     // The ring's rim is curved: friction needs a straight group; its bore is a hole, outside
     // the grid's elements.
     let ring = "mesh = \"ring_tri.msh\"";

@@ -236,3 +236,32 @@ fn a_3d_ring_on_its_own_tetrahedra_held_on_its_curved_rim_matches_lame_s_solutio
     }
     assert!(uz < 0.02 * exact(a), "out-of-plane displacement {uz}");
 }
+
+#[test]
+fn a_pressure_on_the_grid_s_bore_group_loads_the_ring_at_its_boundary() {
+    // The ring of `a_ring_held_on_its_curved_rim_matches_lame_s_solution`, the bore's pressure
+    // given on the grid's boundary group "bore" (`[[loads.tractions]] group`, nodal shares of
+    // the faces' area vectors: the load at the boundary itself) instead of on the body's faces
+    // (carried by the points nearest them, a quarter cell inside: first order). The grid's load
+    // must total the bore's projected area, −p (a, a), and its error must fall faster: measured
+    // 3.2e-3 → 8.7e-4 (order 1.9) where the body's load gives 7.5e-3 → 2.9e-3 (order 1.4).
+    let (a, b, p) = (0.5, 1.0, 1e2);
+    let (e, nu) = (1e6, 0.3);
+    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
+    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
+    let exact = |r: f64| ca * (r - b * b / r);
+    let mut errors = Vec::new();
+    for file in ["ring_tri.msh", "ring_tri_fine.msh"] {
+        let text = held_ring::<2>(file, p).replace("[[loads.surface]]\nbody = \"ring\"\ngroup", "[[loads.tractions]]\ngroup");
+        let built = built::<2>(&text, Path::new("tests/data/ring.toml"));
+        assert!(built.model.pressures.is_empty());
+        let total: Vec<f64> = (0..2).map(|k| built.model.tractions[0].forces.iter().map(|(_, f)| f[k]).sum()).collect();
+        // The bore's outward area vectors point into the hole; −p of them pushes outwards.
+        assert!(total.iter().all(|&t| (t - p * a).abs() < 1e-9 * p * a), "total load {total:?}");
+        let sim = run(built, 1.0);
+        let err = radial_rms(&sim.particles, &exact);
+        eprintln!("{file}: grid-group pressure, RMS radial error {err:.3e}");
+        errors.push(err);
+    }
+    assert!(errors[0] / errors[1] > 3.0, "errors {errors:?}");
+}

@@ -394,12 +394,36 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
     // Tractions on the grid's sides.
     for (i, tr) in s.loads.tractions.iter().enumerate() {
         let key = |k: &str| format!("loads.tractions[{i}].{k}");
+        tr.factor.check().map_err(|m| c.err(key("factor"), &tr.factor, m))?;
+        if let Some(name) = &tr.group {
+            // A group's nodes take their shares of its faces' areas (crate::grid::unstructured).
+            c.require(tr.side.is_empty(), &key("side"), &tr.side, "give either side or group, not both")?;
+            c.require(tr.min.is_none() && tr.max.is_none(), &key("min"), &tr.min, "a group is loaded whole (no min, max)")?;
+            let known: Vec<&str> = model.mesh.groups.iter().map(|g| g.name.as_str()).collect();
+            let group = model.mesh.group(name).ok_or_else(|| {
+                c.err(key("group"), name, format!("no boundary group of that name in the grid (it has: {})", known.join(", ")))
+            })?;
+            let forces: Vec<(u32, [f64; D])> = match (tr.traction.is_empty(), tr.pressure) {
+                (false, None) => {
+                    let t: [f64; D] = c.vector(&key("traction"), &tr.traction)?;
+                    group.nodes.iter().zip(&group.areas).map(|(&n, &a)| (n, t.map(|t| t * a))).collect()
+                }
+                (true, Some(p)) => {
+                    c.finite(&key("pressure"), &[p])?;
+                    group.nodes.iter().zip(&group.shares).map(|(&n, s)| (n, s.map(|v| -p * v))).collect()
+                }
+                _ => return Err(c.err(key("traction"), &tr.traction, "give either traction or pressure")),
+            };
+            model.tractions.push(crate::model::SideLoad { forces, factor: tr.factor.clone() });
+            continue;
+        }
+        c.require(tr.pressure.is_none(), &key("pressure"), tr.pressure, "loads a group (a side takes a traction)")?;
         // The nodal loads below take each side node's share as one cell's width: a lattice's.
         c.require(
             g.mesh.is_none(),
             &key("side"),
             &tr.side,
-            "loads a side of a box grid; on an unstructured grid load the body's boundary instead ([[loads.surface]])",
+            "loads a side of a box grid; on an unstructured grid name a boundary group (group = ...)",
         )?;
         let names = crate::math::dim::all_side_names(D);
         c.require(names.contains(&tr.side.as_str()), &key("side"), &tr.side, &format!("must be one of {names:?}"))?;
@@ -414,7 +438,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
             }
             _ => return Err(c.err(key("min"), &tr.min, "give both min and max, or neither")),
         };
-        tr.factor.check().map_err(|m| c.err(key("factor"), &tr.factor, m))?;
         model.add_side_traction(&tr.side, traction, within, tr.factor.clone()).map_err(|m| c.err(key("min"), &tr.min, m))?;
     }
 

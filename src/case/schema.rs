@@ -197,14 +197,23 @@ pub struct SurfaceLoadSpec {
     pub factor: TimeFunction,
 }
 
-/// A uniform traction on a grid side, or on the part of it inside a box.
+/// A uniform traction on a grid side, or on the part of it inside a box; or a traction or
+/// pressure on an unstructured grid's named boundary group.
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TractionSpec {
     /// `left`, `right`, `bottom`, `top` (and `front`, `back` in 3D).
+    #[serde(default)]
     pub side: String,
+    /// Or an unstructured grid's named boundary group.
+    #[serde(default)]
+    pub group: Option<String>,
     /// Force per unit area (Pa), one component per axis.
+    #[serde(default)]
     pub traction: Vec<f64>,
+    /// Groups only: a pressure (Pa) along the faces' inward normals, instead of `traction`.
+    #[serde(default)]
+    pub pressure: Option<f64>,
     /// Load only where the side lies within [min, max] (m); default the whole side.
     #[serde(default)]
     pub min: Option<Vec<f64>>,

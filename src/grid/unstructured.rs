@@ -23,12 +23,18 @@ use super::{Mesh, Side};
 use crate::math::dim::side_names;
 use std::collections::HashMap;
 
-/// A named group of boundary nodes, each with its outward unit normal.
+/// A named group of boundary nodes, each with its outward unit normal and its share of the
+/// group's faces: Σ_f A_f / n_f over the faces f at the node (A_f the outward area vector, n_f
+/// the face's node count) — the consistent nodal load of a uniform pressure on linear faces
+/// (exact for lines and triangles, and for quadrilaterals that are parallelograms) — and the
+/// scalar Σ_f |A_f| / n_f, that of a uniform traction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NodeGroup<const D: usize> {
     pub name: String,
     pub nodes: Vec<u32>,
     pub normals: Vec<[f64; D]>,
+    pub shares: Vec<[f64; D]>,
+    pub areas: Vec<f64>,
 }
 
 impl<const D: usize> NodeGroup<D> {
@@ -208,28 +214,31 @@ pub fn mesh<const D: usize>(
     // The named groups.
     let mut named = Vec::new();
     for (name, group) in groups {
-        let mut sum: std::collections::BTreeMap<u32, [f64; D]> = Default::default();
+        let mut sum: std::collections::BTreeMap<u32, ([f64; D], f64)> = Default::default();
         for (i, f) in group.iter().enumerate() {
             let Some(&(e, lf, 1)) = count.get(&key(f)) else {
                 let at: Vec<String> = f.iter().map(|&n| format!("{:?}", nodes[n as usize])).collect();
                 return Err(format!("group `{name}`: its face {} (nodes at {}) is not on the mesh's boundary", i + 1, at.join(", ")));
             };
             let (ids, a) = outward(e, lf);
+            let (m, len) = (ids.len() as f64, a.iter().map(|v| v * v).sum::<f64>().sqrt());
             for n in ids {
-                let s = sum.entry(n).or_insert([0.0; D]);
+                let s = sum.entry(n).or_insert(([0.0; D], 0.0));
                 for k in 0..D {
-                    s[k] += a[k];
+                    s.0[k] += a[k] / m;
                 }
+                s.1 += len / m;
             }
         }
-        let (ids, normals): (Vec<u32>, Vec<[f64; D]>) = sum
-            .into_iter()
-            .map(|(n, a)| {
-                let len = a.iter().map(|v| v * v).sum::<f64>().sqrt();
-                (n, a.map(|v| v / len))
-            })
-            .unzip();
-        named.push(NodeGroup { name: name.clone(), nodes: ids, normals });
+        let mut g = NodeGroup { name: name.clone(), nodes: Vec::new(), normals: Vec::new(), shares: Vec::new(), areas: Vec::new() };
+        for (n, (share, area)) in sum {
+            let len = share.iter().map(|v| v * v).sum::<f64>().sqrt();
+            g.nodes.push(n);
+            g.normals.push(share.map(|v| v / len));
+            g.shares.push(share);
+            g.areas.push(area);
+        }
+        named.push(g);
     }
     let mut mesh = Mesh::from_elements(kind, nodes, conn, sides);
     mesh.groups = named;
@@ -262,6 +271,9 @@ mod tests {
         // At the corner node 2 the right and top edges' normals meet: (1, 1)/√2.
         let g = &m.groups[1];
         assert_eq!(g.nodes, vec![1, 2, 3]);
+        // Each edge of length 1 hands half its area vector to each end.
+        assert_eq!(g.shares, vec![[0.5, 0.0], [0.5, 0.5], [0.0, 0.5]]);
+        assert_eq!(g.areas, vec![0.5, 1.0, 0.5]);
         let r = 0.5f64.sqrt();
         assert!((g.normals[1][0] - r).abs() < 1e-15 && (g.normals[1][1] - r).abs() < 1e-15);
         assert_eq!((g.normals[0], g.normals[2]), ([1.0, 0.0], [0.0, 1.0]));
