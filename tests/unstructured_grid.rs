@@ -156,6 +156,16 @@ fn held_ring<const D: usize>(file: &str, p: f64) -> String {
     format!("[grid]\nmesh = \"{file}\"\n\n[boundary]\n{sides}\n\n[boundary.groups]\nrim = \"slip\"\n{}", pressed_mesh_ring(D, file, p))
 }
 
+/// The small-strain plane-strain ring a ≤ r ≤ b (E = 1 MPa, ν = 0.3) under an inner pressure p
+/// with u(b) = 0: u = A (r − b²/r), A = −p / (2(λ + μ) + 2μ b²/a²) (from σ_rr(a) = −p), and the
+/// radial stress at the rim σ_rr(b) = (2λ + 4μ) A.
+fn held_lame(a: f64, b: f64, p: f64) -> (impl Fn(f64) -> f64, f64) {
+    let (e, nu) = (1e6, 0.3);
+    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
+    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
+    (move |r: f64| ca * (r - b * b / r), (2.0 * lambda + 4.0 * mu) * ca)
+}
+
 #[test]
 fn a_ring_held_on_its_curved_rim_matches_lame_s_solution() {
     // Plane strain, small strain (p/E = 1e-4): u = A r + B/r with u(b) = 0 (B = −A b²) and
@@ -164,11 +174,8 @@ fn a_ring_held_on_its_curved_rim_matches_lame_s_solution() {
     // F_x = F_y = −σ_rr(b) b per unit thickness. The rim's nodes are held along their normals
     // (mean of the chords meeting there) by the slip penalty.
     let (a, b, p) = (0.5, 1.0, 1e2);
-    let (e, nu) = (1e6, 0.3);
-    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
-    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
-    let exact = |r: f64| ca * (r - b * b / r);
-    let rim_force = -(2.0 * lambda + 4.0 * mu) * ca * b;
+    let (exact, rim_stress) = held_lame(a, b, p);
+    let rim_force = -rim_stress * b;
     let mut errors = Vec::new();
     for file in ["ring_tri.msh", "ring_tri_fine.msh"] {
         let built = built::<2>(&held_ring::<2>(file, p), Path::new("tests/data/ring.toml"));
@@ -212,11 +219,8 @@ fn a_3d_ring_on_its_own_tetrahedra_held_on_its_curved_rim_matches_lame_s_solutio
     let (a, b, p, depth) = (0.5, 1.0, 1e2, 0.2);
     let built = built::<3>(&held_ring::<3>("ring_tet.msh", p), Path::new("tests/data/ring.toml"));
     assert_eq!(built.model.slip.len(), 1);
-    let (e, nu) = (1e6, 0.3);
-    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
-    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
-    let exact = |r: f64| ca * (r - b * b / r);
-    let rim_force = -(2.0 * lambda + 4.0 * mu) * ca * b * depth;
+    let (exact, rim_stress) = held_lame(a, b, p);
+    let rim_force = -rim_stress * b * depth;
     let sim = run(built, 1.0);
     let ps = &sim.particles;
     let err = radial_rms(ps, &exact);
@@ -246,10 +250,7 @@ fn a_pressure_on_the_grid_s_bore_group_loads_the_ring_at_its_boundary() {
     // must total the bore's projected area, −p (a, a), and its error must fall faster: measured
     // 3.2e-3 → 8.7e-4 (order 1.9) where the body's load gives 7.5e-3 → 2.9e-3 (order 1.4).
     let (a, b, p) = (0.5, 1.0, 1e2);
-    let (e, nu) = (1e6, 0.3);
-    let (lambda, mu) = (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
-    let ca = -p / (2.0 * (lambda + mu) + 2.0 * mu * b * b / (a * a));
-    let exact = |r: f64| ca * (r - b * b / r);
+    let (exact, _) = held_lame(a, b, p);
     let mut errors = Vec::new();
     for file in ["ring_tri.msh", "ring_tri_fine.msh"] {
         let text = held_ring::<2>(file, p).replace("[[loads.surface]]\nbody = \"ring\"\ngroup", "[[loads.tractions]]\ngroup");

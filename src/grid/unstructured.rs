@@ -191,14 +191,15 @@ pub fn mesh<const D: usize>(
     let mut boundary: Vec<([u32; 4], u32, usize)> = count.iter().filter(|(_, c)| c.2 == 1).map(|(k, c)| (*k, c.0, c.1)).collect();
     boundary.sort_unstable();
 
-    // The bounding box's sides.
+    // The bounding box's sides: the boundary faces whose nodes all lie in one of its planes.
     let tol = 1e-9 * span;
+    let boundary_ids: Vec<Vec<u32>> =
+        boundary.iter().map(|(_, e, lf)| faces[*lf].iter().map(|&l| conn[*e as usize * nn + l]).collect()).collect();
     let mut sides = Vec::new();
     for (k, &(low, high)) in side_names(D).iter().enumerate() {
         for (name, plane, sign) in [(low, lo[k], -1.0), (high, hi[k], 1.0)] {
             let mut on: Vec<u32> = Vec::new();
-            for (_, e, lf) in &boundary {
-                let (ids, _) = outward(*e, *lf);
+            for ids in &boundary_ids {
                 if ids.iter().all(|&n| (nodes[n as usize][k] - plane).abs() <= tol) {
                     on.extend(ids);
                 }
