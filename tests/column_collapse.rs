@@ -48,13 +48,16 @@ fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
         assert!(asym < 0.01, "{formulation}: asymmetry {asym}");
         assert!((col.runout_right.unwrap() - col.runout_left.unwrap()).abs() <= 0.051, "{formulation}: {col:?}");
         if formulation == "irreducible" {
-            // Regression pin of the plane-strain core across the dimension-generic rewrite
-            // (issue #10): the runout of the 2D-only code. A granular flow amplifies round-off,
-            // so this is the first number to move if the arithmetic of the core changes; it
-            // moved by 0 (every VTU byte equal) when the core became generic.
-            let before = 2.522002680966496;
+            // Regression pin of the plane-strain core: the runout of the 2D-only code, which
+            // moved by 0 (every VTU byte equal) when the core became dimension-generic (issue
+            // #10). A granular flow amplifies round-off, so this is the first number to move if
+            // the arithmetic of the core changes. It moved once on purpose, by 1.7e-11
+            // relative (from 2.522002680966496), when a linear triangle's points began to share
+            // one kinematics and to sum their stresses before the element block
+            // (formulation::irreducible::add_points_affine): the same sums in another order.
+            let before = 2.5220026809227356;
             let got = col.runout_right.unwrap();
-            assert!((got - before).abs() < 1e-12 * before, "{got:.17e} vs {before:.17e} before the 3D core");
+            assert!((got - before).abs() < 1e-12 * before, "{got:.17e} vs {before:.17e} pinned");
         }
         std::fs::remove_dir_all(&dir).ok();
     }

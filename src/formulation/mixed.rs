@@ -59,8 +59,8 @@
 
 use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, contract, kinematics};
 use crate::grid::MAX_NODES;
-use crate::material::ConstitutiveLaw;
-use crate::math::tensor::push;
+use crate::material::{ConstitutiveLaw, History, Law};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent, push};
 
 /// Add the residual (and tangent) of one point; returns its trial state.
 #[inline]
@@ -210,4 +210,84 @@ mod tests {
             }
         }
     }
+}
+
+/// Add the residual (and tangent) of all the points of an element whose shape gradients are
+/// constant (linear simplices, see [`super::irreducible`]): `first` is any of its points (its
+/// kinematics are all of theirs), `points` each point's shape values, history, reference volume
+/// and law; the trial states go into `trial`, in order. The u-u block and the internal force
+/// take the points' summed V₀ τ and V₀ A; the coupling blocks their sums weighted by N_b
+/// (K_uπ: Σ V₀ N_b ∂τ/∂π_h) and N_a (K_πu: Σ V₀ N_a ∂π_law/∂l / K).
+pub fn add_points_affine<'a, const D: usize>(
+    first: &PointInput<'_, D>,
+    points: impl Iterator<Item = ([f64; MAX_NODES], &'a History, f64, &'a Law)>,
+    tangent: bool,
+    local: &mut Local<'_>,
+    trial: &mut [TrialPoint],
+) -> Result<(), Inverted> {
+    let ndn = D + 1;
+    let kin = kinematics(first)?;
+    let nn = first.nn;
+    let nd = local.ndof;
+    let mut tau_v = Mat3::zeros();
+    let mut dtau_v = Tangent::<D>::zeros();
+    let mut dtau_dp_n = [Mat3::zeros(); MAX_NODES];
+    let mut dpi_n = [ScalarTangent::<D>::zeros(); MAX_NODES];
+    for ((n, history, v0, law), out) in points.zip(trial) {
+        let be_tr = push(&kin.f, &history.be);
+        let pi_h: f64 = (0..nn).map(|a| n[a] * first.pi[a]).sum();
+        let bulk = law.bulk_modulus();
+        let r = if tangent {
+            let (r, t) = law.update_with_tangent::<D>(&be_tr, history, Some(pi_h), first.dt);
+            for k in 0..D {
+                for l in 0..D {
+                    dtau_v.d[k][l] += t.dtau.d[k][l] * v0;
+                }
+            }
+            for a in 0..nn {
+                dtau_dp_n[a] += t.dtau_dp * (v0 * n[a]);
+                let w = v0 * n[a] / bulk;
+                for k in 0..D {
+                    for l in 0..D {
+                        dpi_n[a].d[k][l] += w * t.dpi_law.d[k][l];
+                    }
+                }
+                for b in 0..nn {
+                    local.k[(a * ndn + D) * nd + b * ndn + D] += v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
+                }
+            }
+            r
+        } else {
+            law.update(&be_tr, history, Some(pi_h), first.dt)
+        };
+        tau_v += r.tau * v0;
+        for a in 0..nn {
+            local.r[a * ndn + D] += v0 * n[a] * (r.pi_law - pi_h) / bulk;
+        }
+        *out = TrialPoint { f_inc: kin.f, response: r, mean: pi_h };
+    }
+    if tangent {
+        add_displacement_block(local, ndn, nn, 1.0, &kin, &tau_v, &dtau_v);
+        for a in 0..nn {
+            let ga = kin.grad[a];
+            for b in 0..nn {
+                // K_uπ
+                let col = contract(&dtau_dp_n[b], &ga);
+                for i in 0..D {
+                    local.k[(a * ndn + i) * nd + b * ndn + D] += col[i];
+                }
+                // K_πu
+                let gb = kin.grad[b];
+                for k in 0..D {
+                    let mut d = dpi_n[a].d[k][0] * gb[0];
+                    for l in 1..D {
+                        d += dpi_n[a].d[k][l] * gb[l];
+                    }
+                    local.k[(a * ndn + D) * nd + b * ndn + k] += d;
+                }
+            }
+        }
+    }
+    add_internal_force(local, ndn, nn, 1.0, &kin, &tau_v);
+    Ok(())
 }

@@ -38,10 +38,9 @@ pub mod irreducible;
 pub mod mixed;
 
 use crate::grid::{MAX_NODES, Shape};
-use crate::material::ConstitutiveLaw;
 use crate::material::{History, Response};
 use crate::math::dim;
-use crate::math::tensor::{Mat3, embed, push};
+use crate::math::tensor::{Mat3, embed};
 
 /// Largest element-local system: 8 nodes × (3 displacements + 1 pressure).
 pub const MAX_LOCAL: usize = MAX_NODES * 4;
@@ -86,23 +85,6 @@ impl Default for TrialPoint {
     fn default() -> Self {
         let response = Response { tau: Mat3::zeros(), pi_law: 0.0, dgamma: 0.0, regime: crate::material::Regime::Elastic };
         Self { f_inc: Mat3::identity(), response, mean: 0.0 }
-    }
-}
-
-/// The trial state of a point at its element's nodal unknowns, without residual or tangent:
-/// what [`irreducible::add_point`] and [`mixed::add_point`] return, through the same operations
-/// on the same numbers (so the same bits). The step recomputes it for the converged iterate
-/// when it commits the points, rather than storing it per point at every assembly.
-pub fn trial_point<const D: usize>(p: &PointInput<'_, D>, mixed: bool) -> Result<TrialPoint, Inverted> {
-    let kin = kinematics(p)?;
-    let be_tr = push(&kin.f, &p.history.be);
-    if mixed {
-        let pi_h: f64 = (0..p.nn).map(|a| p.shape.n[a] * p.pi[a]).sum();
-        let response = p.law.update(&be_tr, p.history, Some(pi_h), p.dt);
-        Ok(TrialPoint { f_inc: kin.f, response, mean: pi_h })
-    } else {
-        let response = p.law.update(&be_tr, p.history, None, p.dt);
-        Ok(TrialPoint { f_inc: kin.f, response, mean: response.pi_law })
     }
 }
 

@@ -284,6 +284,12 @@ impl<const D: usize> Mesh<D> {
         self.gimp.as_ref().map(|g| g.1)
     }
 
+    /// Whether every point of a support has the same shape function gradients: linear
+    /// simplices under the linear basis (not GIMP, whose stencils' gradients vary).
+    pub fn constant_gradients(&self) -> bool {
+        self.gimp.is_none() && self.kind.family() == Family::Simplex
+    }
+
     /// Supports of the basis: the elements, or the GIMP stencils. A point belongs to one support
     /// and its shape functions are nonzero on that support's nodes only.
     pub fn n_supports(&self) -> usize {

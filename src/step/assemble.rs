@@ -9,9 +9,14 @@
 //! (bit for bit), the block buffer is bounded by the batch and not by the problem (it lives in
 //! [`AssemblyBuffers`]), and nothing is allocated per point — per batch only the short lists of
 //! tasks.
+//!
+//! Every assembly also keeps each point's trial state ([`TrialPoint`]: f, the law's response) in
+//! [`AssemblyBuffers`], in the elements' point order. Newton returns right after the assembly
+//! that converged, so these are the converged iterate's states, and the commit of the points
+//! ([`super::g2p`]) takes them instead of running every law once more.
 
 use super::locate::Located;
-use crate::formulation::{Local, MAX_LOCAL, PointInput, irreducible, mixed};
+use crate::formulation::{Local, MAX_LOCAL, PointInput, TrialPoint, irreducible, mixed};
 use crate::grid::element::{Cube, Family, Simplex};
 use crate::grid::{MAX_NODES, Mesh, ReferenceElement};
 use crate::linalg::{NONE, Pattern, Scatter};
@@ -50,11 +55,21 @@ pub struct InvertedAt {
     pub particle: usize,
 }
 
-/// Reused storage: the element blocks of one batch.
+/// Reused storage: the element blocks of one batch, and the points' trial states of the last
+/// assembly.
 #[derive(Default)]
 pub struct AssemblyBuffers {
     local_r: Vec<f64>,
     local_k: Vec<f64>,
+    trial: Vec<TrialPoint>,
+}
+
+impl AssemblyBuffers {
+    /// The trial state of every point at the last assembly's iterate, indexed by the point's
+    /// place in [`Located::order`] ([`Located::slot`]).
+    pub fn trial(&self) -> &[TrialPoint] {
+        &self.trial
+    }
 }
 
 /// Assemble at nodal increments `du` and nodal pressures `pi` (all mesh nodes). Writes the
@@ -71,6 +86,8 @@ pub fn assemble<const D: usize>(
     let ne = inp.located.active.len();
     let nd = inp.scatter.ndof_e;
     let batch = ne.min(BATCH);
+    let start = &inp.located.start;
+    buf.trial.resize(inp.located.order.len(), TrialPoint::default());
     buf.local_r.resize(batch * nd, 0.0);
     if tangent {
         buf.local_k.resize(batch * nd * nd, 0.0);
@@ -90,21 +107,25 @@ pub fn assemble<const D: usize>(
         let kk = if tangent { nd * nd } else { 0 };
         let mut tasks = Vec::with_capacity(count.div_ceil(CHUNK));
         let (mut r_rest, mut k_rest) = (local_r, local_k);
+        let mut t_rest = &mut buf.trial[start[b0] as usize..start[b1] as usize];
         let mut e0 = b0;
         while e0 < b1 {
             let e1 = (e0 + CHUNK).min(b1);
             let (r_c, rr) = std::mem::take(&mut r_rest).split_at_mut((e1 - e0) * nd);
             let (k_c, kr) = std::mem::take(&mut k_rest).split_at_mut((e1 - e0) * kk);
-            (r_rest, k_rest) = (rr, kr);
-            tasks.push((e0, e1, r_c, k_c));
+            let (t_c, tr) = std::mem::take(&mut t_rest).split_at_mut((start[e1] - start[e0]) as usize);
+            (r_rest, k_rest, t_rest) = (rr, kr, tr);
+            tasks.push((e0, e1, r_c, k_c, t_c));
             e0 = e1;
         }
         let results: Vec<Result<(), InvertedAt>> = tasks
             .into_par_iter()
-            .map(|(e0, e1, r_c, k_c)| {
+            .map(|(e0, e1, r_c, k_c, t_c)| {
+                let first = start[e0] as usize;
                 for (j, ei) in (e0..e1).enumerate() {
                     let local = Local { ndof: nd, r: &mut r_c[j * nd..(j + 1) * nd], k: &mut k_c[j * kk..(j + 1) * kk] };
-                    element(inp, ei, du, pi, tangent, local)?;
+                    let trial = &mut t_c[start[ei] as usize - first..start[ei + 1] as usize - first];
+                    element(inp, ei, du, pi, tangent, local, trial)?;
                 }
                 Ok(())
             })
@@ -145,10 +166,12 @@ pub fn nodal_internal_forces<const D: usize>(
         .collect();
     // One buffer of element vectors, filled in parallel.
     let mut blocks = vec![0.0; elements.len() * nd];
-    blocks.par_chunks_mut(nd).zip(elements.par_iter()).for_each(|(r, &ei)| {
+    blocks.par_chunks_mut(nd).zip(elements.par_iter()).for_each_init(Vec::new, |trial, (r, &ei)| {
         let local = Local { ndof: nd, r, k: &mut [] };
+        trial.clear();
+        trial.resize((inp.located.start[ei + 1] - inp.located.start[ei]) as usize, TrialPoint::default());
         // The iterates reaching here were assembled from these numbers: none inverts.
-        element(inp, ei, du, pi, false, local).expect("an assembled iterate does not invert an element");
+        element(inp, ei, du, pi, false, local, trial).expect("an assembled iterate does not invert an element");
     });
     for (&ei, r) in elements.iter().zip(blocks.chunks(nd)) {
         for (a, &n) in inp.mesh.support(inp.located.active[ei] as usize).iter().enumerate() {
@@ -227,7 +250,8 @@ fn scatter(
     });
 }
 
-/// One element: all its points, then (mixed) the element's PPP term.
+/// One element: all its points (their trial states into `trial`, in order), then (mixed) the
+/// element's PPP term.
 fn element<const D: usize>(
     inp: &AssemblyInput<'_, D>,
     ei: usize,
@@ -235,6 +259,7 @@ fn element<const D: usize>(
     pi: &[f64],
     tangent: bool,
     mut local: Local<'_>,
+    trial: &mut [TrialPoint],
 ) -> Result<(), InvertedAt> {
     let loc = inp.located;
     let e = loc.active[ei] as usize;
@@ -249,22 +274,47 @@ fn element<const D: usize>(
     debug_assert!(local.ndof <= MAX_LOCAL);
     let pts = &loc.order[loc.start[ei] as usize..loc.start[ei + 1] as usize];
     let ps = inp.particles;
-    for &p in pts {
-        let p = p as usize;
-        let shape = loc.shape(inp.mesh, p);
-        let input = PointInput {
+    if inp.mesh.constant_gradients() {
+        // One kinematics for all the element's points (irreducible::add_points_affine).
+        let p0 = pts[0] as usize;
+        let shape = loc.shape(inp.mesh, p0);
+        let law = |p: usize| &inp.materials[ps.material[p] as usize].law;
+        let first = PointInput {
             nn,
             shape: &shape,
             du: &du_e,
             pi: &pi_e,
-            history: &ps.history[p],
-            volume0: ps.volume0[p],
-            law: &inp.materials[ps.material[p] as usize].law,
+            history: &ps.history[p0],
+            volume0: ps.volume0[p0],
+            law: law(p0),
             dt: inp.dt,
         };
-        let added =
-            if inp.mixed { mixed::add_point(&input, tangent, &mut local) } else { irreducible::add_point(&input, tangent, &mut local) };
-        added.map_err(|e| InvertedAt { det: e.det, particle: p })?;
+        let inverted = |e: crate::formulation::Inverted| InvertedAt { det: e.det, particle: p0 };
+        if !inp.mixed {
+            let points = pts.iter().map(|&p| (&ps.history[p as usize], ps.volume0[p as usize], law(p as usize)));
+            return irreducible::add_points_affine(&first, points, tangent, &mut local, trial).map_err(inverted);
+        }
+        let points =
+            pts.iter().map(|&p| (loc.values(inp.mesh, p as usize), &ps.history[p as usize], ps.volume0[p as usize], law(p as usize)));
+        mixed::add_points_affine(&first, points, tangent, &mut local, trial).map_err(inverted)?;
+    } else {
+        for (&p, trial) in pts.iter().zip(trial) {
+            let p = p as usize;
+            let shape = loc.shape(inp.mesh, p);
+            let input = PointInput {
+                nn,
+                shape: &shape,
+                du: &du_e,
+                pi: &pi_e,
+                history: &ps.history[p],
+                volume0: ps.volume0[p],
+                law: &inp.materials[ps.material[p] as usize].law,
+                dt: inp.dt,
+            };
+            let added =
+                if inp.mixed { mixed::add_point(&input, tangent, &mut local) } else { irreducible::add_point(&input, tangent, &mut local) };
+            *trial = added.map_err(|e| InvertedAt { det: e.det, particle: p })?;
+        }
     }
     if inp.mixed {
         let proj = pts.iter().map(|&p| {

@@ -25,17 +25,16 @@
 use super::locate::Located;
 use super::settings::Transfer;
 use super::time_scheme::Integrator;
-use crate::formulation::{PointInput, trial_point};
-use crate::grid::MAX_NODES;
+use crate::formulation::TrialPoint;
 use crate::material::{ConstitutiveLaw, Regime};
 use crate::math::tensor::push;
 use crate::model::Model;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
-/// Commit the converged increments `du` (and, mixed, the nodal pressures `pi`). Each point's
-/// trial state is recomputed from them ([`trial_point`]: the numbers of the converged
-/// assembly). Returns the longest distance a point travelled (m) and the largest plastic shear
+/// Commit the converged increments `du`, with `trial` each point's trial state at them (the
+/// converged assembly's, [`super::assemble::AssemblyBuffers::trial`], indexed by
+/// [`Located::slot`]). Returns the longest distance a point travelled (m) and the largest plastic shear
 /// increment √2 Δγ of a yielding point.
 #[allow(clippy::too_many_arguments)]
 pub fn g2p<const D: usize>(
@@ -43,7 +42,7 @@ pub fn g2p<const D: usize>(
     particles: &mut Particles<D>,
     located: &Located<D>,
     du: &[[f64; D]],
-    pi: Option<&[f64]>,
+    trial: &[TrialPoint],
     a_nodal: &[[f64; D]],
     v_nodal: &[[f64; D]],
     jump: Option<&[[f64; D]]>,
@@ -53,24 +52,17 @@ pub fn g2p<const D: usize>(
 ) -> (f64, f64) {
     let mesh = &model.mesh;
     let nne = mesh.support_size();
-    let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, volume0, .. } = particles;
-    let (material, volume0) = (&*material, &*volume0);
+    let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, .. } = particles;
+    let material = &*material;
     let (travel2, plastic) = (x, u, v, a, f, history, stress, mean_stress, regime)
         .into_par_iter()
         .enumerate()
         .map(|(p, (x, u, v, acc_p, f, h, st, mean, reg))| {
             let e = located.elem[p] as usize;
             let nodes = mesh.support(e);
-            let shape = located.shape(mesh, p);
+            let n = &located.values(mesh, p);
             let law = &model.materials[material[p] as usize].law;
-            let (mut du_e, mut pi_e) = ([[0.0; D]; MAX_NODES], [0.0; MAX_NODES]);
-            for k in 0..nne {
-                du_e[k] = du[nodes[k] as usize];
-                pi_e[k] = pi.map_or(0.0, |pi| pi[nodes[k] as usize]);
-            }
-            let input = PointInput { nn: nne, shape: &shape, du: &du_e, pi: &pi_e, history: h, volume0: volume0[p], law, dt: integ.dt };
-            let t = trial_point(&input, pi.is_some()).expect("the converged iterate was assembled from these numbers");
-            let n = &shape.n;
+            let t = &trial[located.slot[p] as usize];
             let mut d = [0.0; D];
             let mut acc = [0.0; D];
             let mut vg = [0.0; D];

@@ -28,11 +28,21 @@ pub struct Located<const D: usize> {
     pub active: Vec<u32>,
     /// Points of active element k: `order[start[k]..start[k + 1]]`.
     pub start: Vec<u32>,
+    /// Where each point stands in `order` (the inverse permutation).
+    pub slot: Vec<u32>,
 }
 
 impl<const D: usize> Default for Located<D> {
     fn default() -> Self {
-        Self { elem: Vec::new(), xi: Vec::new(), half: Vec::new(), order: Vec::new(), active: Vec::new(), start: Vec::new() }
+        Self {
+            elem: Vec::new(),
+            xi: Vec::new(),
+            half: Vec::new(),
+            order: Vec::new(),
+            active: Vec::new(),
+            start: Vec::new(),
+            slot: Vec::new(),
+        }
     }
 }
 
@@ -109,9 +119,11 @@ pub fn locate<const D: usize>(mesh: &Mesh<D>, particles: &Particles<D>, out: &mu
         count[e + 1] += count[e];
     }
     out.order.resize(n, 0);
+    out.slot.resize(n, 0);
     for (p, &e) in out.elem.iter().enumerate() {
         let slot = &mut count[e as usize];
         out.order[*slot as usize] = p as u32;
+        out.slot[p] = *slot;
         *slot += 1;
     }
     Ok(())

@@ -676,7 +676,7 @@ impl<const D: usize> Stepper<D> {
             particles,
             &self.located,
             &self.du,
-            mixed.then_some(&self.pi[..]),
+            self.buffers.trial(),
             &self.a_new,
             &self.v_new,
             (self.settings.wall_momentum == WallMomentum::Removed).then_some(&self.nodal.constrained_jump[..]),
