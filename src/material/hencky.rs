@@ -42,13 +42,17 @@ pub struct Spectral {
     pub q: Mat3,
     /// εₐ = ½ ln λₐ.
     pub eps: [f64; 3],
+    /// Whether bᵉ has no out-of-plane shear (plane strain): then Q rotates the plane only and
+    /// the third eigenvector is e₃.
+    plane: bool,
 }
 
 impl Spectral {
     pub fn of(b: &Mat3) -> Self {
         let b = sym(b);
-        let (lambda, q) = if b[(0, 2)] == 0.0 && b[(1, 2)] == 0.0 { plane_eigen(&b) } else { general_eigen(&b) };
-        Self { lambda, q, eps: lambda.map(|l| 0.5 * l.ln()) }
+        let plane = b[(0, 2)] == 0.0 && b[(1, 2)] == 0.0;
+        let (lambda, q) = if plane { plane_eigen(&b) } else { general_eigen(&b) };
+        Self { lambda, q, eps: lambda.map(|l| 0.5 * l.ln()), plane }
     }
 
     /// θ = ln Jᵉ = Σ εₐ.
@@ -67,7 +71,13 @@ impl Spectral {
     /// δτ of the isotropic function τ = Σ τₐ nₐ⊗nₐ along l = e_k ⊗ e_l (see the module notes),
     /// together with the principal strain increments δεₐ. With L̂ = Qᵀ l Q (L̂ₐ_b = Q_kₐ Q_l_b)
     /// and bᵉ Q = Q Λ, δb̂ = L̂ Λ + Λ L̂ᵀ.
+    ///
+    /// In plane strain along an in-plane direction (k, l < 2) L̂ has no third row or column:
+    /// δε₃ = 0, δτ̂ has the in-plane block and δτ̂₃₃ only, and Q acts as a 2×2 rotation.
     pub fn derivative(&self, tau: &[f64; 3], c: &[[f64; 3]; 3], k: usize, l: usize) -> (Mat3, [f64; 3]) {
+        if self.plane && k < 2 && l < 2 {
+            return self.plane_derivative(tau, c, k, l);
+        }
         let q = &self.q;
         let lh = |a: usize, b: usize| q[(k, a)] * q[(l, b)];
         let db = |a: usize, b: usize| lh(a, b) * self.lambda[b] + self.lambda[a] * lh(b, a);
@@ -82,6 +92,25 @@ impl Spectral {
             }
         }
         (q * dt * q.transpose(), deps)
+    }
+
+    /// [`Self::derivative`] for a plane state along an in-plane direction.
+    fn plane_derivative(&self, tau: &[f64; 3], c: &[[f64; 3]; 3], k: usize, l: usize) -> (Mat3, [f64; 3]) {
+        let q = &self.q;
+        let lam = &self.lambda;
+        let lh = |a: usize, b: usize| q[(k, a)] * q[(l, b)];
+        let db = |a: usize, b: usize| lh(a, b) * lam[b] + lam[a] * lh(b, a);
+        let deps = [db(0, 0) / (2.0 * lam[0]), db(1, 1) / (2.0 * lam[1]), 0.0];
+        let d = |a: usize| c[a][0] * deps[0] + c[a][1] * deps[1];
+        let (d00, d11, d22) = (d(0), d(1), d(2));
+        let d01 = self.rotation_factor(tau, c, 0, 1) * db(0, 1);
+        // R D Rᵀ with R the in-plane block of Q.
+        let (r00, r01, r10, r11) = (q[(0, 0)], q[(0, 1)], q[(1, 0)], q[(1, 1)]);
+        let (a00, a01, a10, a11) = (r00 * d00 + r01 * d01, r00 * d01 + r01 * d11, r10 * d00 + r11 * d01, r10 * d01 + r11 * d11);
+        let m00 = a00 * r00 + a01 * r01;
+        let m01 = a00 * r10 + a01 * r11;
+        let m11 = a10 * r10 + a11 * r11;
+        (Mat3::new(m00, m01, 0.0, m01, m11, 0.0, 0.0, 0.0, d22), deps)
     }
 
     /// (τₐ − τ_b)/(λₐ − λ_b), or its limit for equal eigenvalues.
@@ -167,7 +196,10 @@ mod tests {
         // branch); central differences with h = 1e-6 agree to O(h²) ≈ 1e-10 relative.
         let h = Hencky::from_youngs(200e3, 0.29);
         let d = h.principal_stiffness(false);
-        let states = [eye(), push(&embed(&[[1.02, 0.05, 0.01], [0.0, 0.97, 0.03], [0.02, 0.0, 1.01]]), &eye())];
+        // A plane-strain state (no out-of-plane shear) takes the plane branch along in-plane
+        // directions.
+        let plane = push(&embed(&[[1.02, 0.05, 0.0], [-0.03, 0.97, 0.0], [0.0, 0.0, 1.01]]), &eye());
+        let states = [eye(), push(&embed(&[[1.02, 0.05, 0.01], [0.0, 0.97, 0.03], [0.02, 0.0, 1.01]]), &eye()), plane];
         for b in states {
             let s = Spectral::of(&b);
             let tau: [f64; 3] = std::array::from_fn(|a| (0..3).map(|c| d[a][c] * s.eps[c]).sum());
