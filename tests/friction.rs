@@ -172,8 +172,8 @@ fn a_block_slides_down_a_frictional_inclined_wall_at_coulombs_rate_or_sticks() {
     // Coulomb answer, x(t) = a (t²/2 − T_r t/2 + T_r²/6) along the slope with a = g (sin θ −
     // μ cos θ), to 1% (measured: 0.045% over, both walls), or sticking within the creep bound
     // (measured 3.1e-5 m, the elastic shear); the wall's force on the material is the weight's,
-    // normal m g cos θ, and tangential μ N sliding or m g sin θ sticking, to 1e-3 (the
-    // Bossak-damped ringing left at 0.2 s: measured 4e-4 on the normal force while sliding).
+    // normal m g cos θ, and tangential μ N sliding or m g sin θ sticking, to 1e-3 (averaged over
+    // the last 0.02 s, below; measured 1.5e-5 and 4.4e-5 on the normal force while sliding).
     let dir = std::env::temp_dir().join(format!("talus-incline-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (g, theta, ramp, t) = (9.81f64, 30f64.to_radians(), 0.05, 0.2);
@@ -185,11 +185,19 @@ fn a_block_slides_down_a_frictional_inclined_wall_at_coulombs_rate_or_sticks() {
             let along = |sim: &Simulation<2>| {
                 sim.particles.u.iter().map(|u| u[0] * down[0] + u[1] * down[1]).sum::<f64>() / sim.particles.len() as f64
             };
-            sim.advance_to(t, &mut ()).unwrap();
+            // The wall's force, averaged over the last 0.02 s: five periods of the normal ringing
+            // that the start leaves (±1.5 N/m at 0.18 s, ±0.3 N/m at 0.2 s: 4e-4 of the weight),
+            // whose phase at one instant moves with the round-off of the linear solver.
+            sim.advance_to(t - 0.02, &mut ()).unwrap();
+            let mut f = [0.0; 2];
+            for k in 1..=20 {
+                sim.advance_to(t - 0.02 + k as f64 * 1e-3, &mut ()).unwrap();
+                let fk = sim.stepper.plane_forces()[0];
+                (0..2).for_each(|c| f[c] += fk[c] / 20.0);
+            }
             let moved = along(&sim);
             let a = (g * (theta.sin() - mu * theta.cos())).max(0.0);
             let expect = a * (0.5 * t * t - 0.5 * ramp * t + ramp * ramp / 6.0);
-            let f = sim.stepper.plane_forces()[0];
             let m = sim.particles.total_mass();
             let normal = [-down[1], down[0]];
             let (f_n, f_t) = (f[0] * normal[0] + f[1] * normal[1], f[0] * down[0] + f[1] * down[1]);
