@@ -5,9 +5,13 @@
 //! - [`Direct`]: faer's sparse Cholesky (LLᵀ) for symmetric systems, falling back to sparse LU
 //!   when the matrix is not positive definite, and LU for unsymmetric ones (non-associative
 //!   plasticity, the mixed u-p system). The symbolic analysis is cached per pattern generation and
-//!   reused across Newton iterations and across steps while the pattern is unchanged. A solve is
-//!   followed by iterative refinement when its residual is not small (the near-incompressible
-//!   mixed system).
+//!   reused across Newton iterations and across steps while the pattern is unchanged; the numeric
+//!   factors and the work space are kept and overwritten. Both factorisations are the
+//!   supernodal ones: faer's automatic choice takes its simplicial kernels for the systems of a
+//!   step here, which are 3.5× slower for LU (n = 1,953 unknowns of Kratos' wall column at Δt =
+//!   2e-3 s, a non-associative Mohr-Coulomb tangent: 15.2 ms against 4.1–5.0 ms) and 1.8× for
+//!   LLᵀ (3.0 against 1.6 ms). A solve is followed by iterative refinement when its residual is
+//!   not small (the near-incompressible mixed system).
 //! - [`Iterative`]: faer's matrix-free conjugate gradient (symmetric) or BiCGSTAB (unsymmetric),
 //!   preconditioned by point Jacobi. At small Δt the tangent is dominated by the lumped inertia
 //!   M/(β Δt²) and converges in a few iterations.
@@ -21,9 +25,10 @@
 use super::Pattern;
 use faer::Par;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::solvers::SolveCore;
 use faer::matrix_free::{IdentityPrecond, InitialGuessStatus};
-use faer::sparse::linalg::solvers::{Llt, Lu, SymbolicLlt, SymbolicLu};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::{CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky};
+use faer::sparse::linalg::lu::{LuRef, LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, MatRef, Side};
 use faer_precond::JacobiPrecond;
@@ -138,30 +143,53 @@ fn relative_residual(a: &SystemMatrix<'_>, b: &[f64], x: &[f64], r: &mut Vec<f64
     norm(r) / norm(b).max(f64::MIN_POSITIVE)
 }
 
-/// Sparse direct solver with cached symbolic analyses.
+/// Sparse direct solver with cached symbolic analyses and reused numeric storage.
 #[derive(Default)]
 pub struct Direct {
-    llt: Option<(u64, SymbolicLlt<u32>)>,
+    llt: Option<(u64, SymbolicCholesky<u32>)>,
     lu: Option<(u64, SymbolicLu<u32>)>,
     /// Pattern generation whose matrix was found not positive definite.
     not_spd: Option<u64>,
-    factor: Option<(Factor, &'static str)>,
+    /// Which factors hold the last factored matrix.
+    factor: Option<Factor>,
+    l_values: Vec<f64>,
+    lu_values: NumericLu<u32, f64>,
+    work: Option<MemBuffer>,
     scratch: Vec<f64>,
 }
 
-#[allow(clippy::large_enum_variant)] // one per solver, not per entry
+#[derive(Clone, Copy, PartialEq, Eq)]
 enum Factor {
-    Llt(Llt<u32, f64>),
-    Lu(Lu<u32, f64>),
+    Llt,
+    Lu,
 }
 
-impl Factor {
-    fn solve_in_place(&self, x: &mut [f64]) {
+impl Direct {
+    /// A work space of at least `req`, kept for the next factorisations and solves.
+    fn stack(work: &mut Option<MemBuffer>, req: faer::dyn_stack::StackReq) -> &mut MemStack {
+        let fits = work.as_ref().is_some_and(|w| w.len() >= req.unaligned_bytes_required());
+        if !fits {
+            *work = Some(MemBuffer::new(req));
+        }
+        MemStack::new(work.as_mut().unwrap())
+    }
+
+    fn solve_in_place(&mut self, x: &mut [f64]) {
         let n = x.len();
         let m = MatMut::from_column_major_slice_mut(x, n, 1);
-        match self {
-            Factor::Llt(f) => f.solve_in_place_with_conj(Conj::No, m),
-            Factor::Lu(f) => f.solve_in_place_with_conj(Conj::No, m),
+        match self.factor {
+            Some(Factor::Llt) => {
+                let sym = &self.llt.as_ref().unwrap().1;
+                let stack = Self::stack(&mut self.work, sym.solve_in_place_scratch::<f64>(1, Par::Seq));
+                LltRef::new(sym, &self.l_values).solve_in_place_with_conj(Conj::No, m, Par::Seq, stack);
+            }
+            Some(Factor::Lu) => {
+                let sym = &self.lu.as_ref().unwrap().1;
+                let stack = Self::stack(&mut self.work, sym.solve_in_place_scratch::<f64>(1, Par::Seq));
+                // The numeric factors were made from this symbolic structure in `factor`.
+                LuRef::new_unchecked(sym, &self.lu_values).solve_in_place_with_conj(Conj::No, m, Par::Seq, stack);
+            }
+            None => {}
         }
     }
 }
@@ -171,43 +199,57 @@ impl LinearSolver for Direct {
         faer::set_global_parallelism(Par::Seq);
         let generation = a.pattern.generation;
         let mat = a.faer();
+        let singular = |e: &dyn std::fmt::Debug| SolveError::Singular(format!("{e:?}"));
         let mut analysed = false;
         self.factor = None;
         if a.symmetric && self.not_spd != Some(generation) {
             if self.llt.as_ref().map(|(g, _)| *g) != Some(generation) {
-                let s = SymbolicLlt::try_new(mat.symbolic(), Side::Lower).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+                // Supernodal kernels whatever the size (see the module notes).
+                let params =
+                    CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+                let s =
+                    factorize_symbolic_cholesky(mat.symbolic(), Side::Lower, SymmetricOrdering::Amd, params).map_err(|e| singular(&e))?;
                 self.llt = Some((generation, s));
                 analysed = true;
             }
-            let sym = self.llt.as_ref().unwrap().1.clone();
-            match Llt::try_new_with_symbolic(sym, mat, Side::Lower) {
-                Ok(f) => self.factor = Some((Factor::Llt(f), "cholesky")),
+            let sym = &self.llt.as_ref().unwrap().1;
+            self.l_values.resize(sym.len_val(), 0.0);
+            let stack = Self::stack(&mut self.work, sym.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+            match sym.factorize_numeric_llt(&mut self.l_values, mat, Side::Lower, Default::default(), Par::Seq, stack, Default::default()) {
+                Ok(_) => self.factor = Some(Factor::Llt),
                 Err(_) => self.not_spd = Some(generation),
             }
         }
         if self.factor.is_none() {
             if self.lu.as_ref().map(|(g, _)| *g) != Some(generation) {
-                let s = SymbolicLu::try_new(mat.symbolic()).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
+                let params =
+                    LuSymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+                let s = factorize_symbolic_lu(mat.symbolic(), params).map_err(|e| singular(&e))?;
                 self.lu = Some((generation, s));
                 analysed = true;
             }
-            let sym = self.lu.as_ref().unwrap().1.clone();
-            let f = Lu::try_new_with_symbolic(sym, mat).map_err(|e| SolveError::Singular(format!("{e:?}")))?;
-            self.factor = Some((Factor::Lu(f), "lu"));
+            let sym = &self.lu.as_ref().unwrap().1;
+            let stack = Self::stack(&mut self.work, sym.factorize_numeric_lu_scratch::<f64>(Par::Seq, Default::default()));
+            sym.factorize_numeric_lu(&mut self.lu_values, mat, Par::Seq, stack, Default::default()).map_err(|e| singular(&e))?;
+            self.factor = Some(Factor::Lu);
         }
         Ok(analysed)
     }
 
     fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
-        let (factor, method) = self.factor.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
+        let method = match self.factor {
+            Some(Factor::Llt) => "cholesky",
+            Some(Factor::Lu) => "lu",
+            None => return Err(SolveError::Singular("no matrix factored".into())),
+        };
         x.copy_from_slice(b);
-        factor.solve_in_place(x);
+        self.solve_in_place(x);
         let mut scratch = std::mem::take(&mut self.scratch);
         let mut rel = relative_residual(a, b, x, &mut scratch);
         let mut steps = 0;
         // Iterative refinement: a saddle-point LU near the incompressible limit can lose digits.
         while rel > 1e-12 && rel.is_finite() && steps < 3 {
-            factor.solve_in_place(&mut scratch);
+            self.solve_in_place(&mut scratch);
             x.iter_mut().zip(&scratch).for_each(|(xi, di)| *xi += di);
             rel = relative_residual(a, b, x, &mut scratch);
             steps += 1;
