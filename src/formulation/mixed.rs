@@ -176,42 +176,6 @@ pub fn add_projection(
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use crate::grid::ReferenceElement;
-    use crate::grid::element::{Cube, Simplex};
-
-    #[test]
-    fn element_projection_kills_constants_and_matches_the_simplex_formulas() {
-        let tri = [[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]];
-        let s = <Simplex as ReferenceElement<2>>::centred_mass(&tri);
-        assert!((s[0][0] - 1.0 * 2.0 / 36.0).abs() < 1e-15 && (s[0][1] + 1.0 / 36.0).abs() < 1e-15);
-        let tet = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 3.0]];
-        let s = <Simplex as ReferenceElement<3>>::centred_mass(&tet);
-        // V = 1/2: S_aa = V 3/80, S_ab = −V/80.
-        assert!((s[0][0] - 0.5 * 3.0 / 80.0).abs() < 1e-15 && (s[0][1] + 0.5 / 80.0).abs() < 1e-15);
-        // The brick's projection equals the tensor product of 1D ones: compare with the
-        // closed form ∫ N_a N_b = V Π_k (1 + [a_k = b_k])/6 minus V/64.
-        let hex: Vec<[f64; 3]> =
-            (0..8).map(|a| std::array::from_fn(|k| [2.0, 1.0, 0.5][k] * 0.5 * (1.0 + crate::grid::element::cube::sign(a, k)))).collect();
-        let s = <Cube as ReferenceElement<3>>::centred_mass(&hex);
-        for a in 0..8 {
-            for b in 0..8 {
-                let same = (0..3).filter(|&k| crate::grid::element::cube::sign(a, k) == crate::grid::element::cube::sign(b, k)).count();
-                let exact = 1.0 * 2f64.powi(same as i32) / 216.0 - 1.0 / 64.0;
-                assert!((s[a][b] - exact).abs() < 1e-15, "{a}{b}: {} vs {exact}", s[a][b]);
-            }
-        }
-        let quad = [[0.0, 0.0], [2.0, 0.1], [1.9, 1.2], [-0.1, 1.0]];
-        for s in [<Simplex as ReferenceElement<2>>::centred_mass(&tri), <Cube as ReferenceElement<2>>::centred_mass(&quad)] {
-            // A constant pressure is not penalised: every row sums to zero.
-            for row in s.iter() {
-                assert!(row.iter().sum::<f64>().abs() < 1e-14);
-            }
-        }
-    }
-}
-
 /// Add the residual (and tangent) of all the points of an element whose shape gradients are
 /// constant (linear simplices, see [`super::irreducible`]): `first` is any of its points (its
 /// kinematics are all of theirs), `points` each point's shape values, history, reference volume
@@ -290,4 +254,40 @@ pub fn add_points_affine<'a, const D: usize>(
     }
     add_internal_force(local, ndn, nn, 1.0, &kin, &tau_v);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::grid::ReferenceElement;
+    use crate::grid::element::{Cube, Simplex};
+
+    #[test]
+    fn element_projection_kills_constants_and_matches_the_simplex_formulas() {
+        let tri = [[0.0, 0.0], [2.0, 0.0], [0.0, 1.0]];
+        let s = <Simplex as ReferenceElement<2>>::centred_mass(&tri);
+        assert!((s[0][0] - 1.0 * 2.0 / 36.0).abs() < 1e-15 && (s[0][1] + 1.0 / 36.0).abs() < 1e-15);
+        let tet = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 3.0]];
+        let s = <Simplex as ReferenceElement<3>>::centred_mass(&tet);
+        // V = 1/2: S_aa = V 3/80, S_ab = −V/80.
+        assert!((s[0][0] - 0.5 * 3.0 / 80.0).abs() < 1e-15 && (s[0][1] + 0.5 / 80.0).abs() < 1e-15);
+        // The brick's projection equals the tensor product of 1D ones: compare with the
+        // closed form ∫ N_a N_b = V Π_k (1 + [a_k = b_k])/6 minus V/64.
+        let hex: Vec<[f64; 3]> =
+            (0..8).map(|a| std::array::from_fn(|k| [2.0, 1.0, 0.5][k] * 0.5 * (1.0 + crate::grid::element::cube::sign(a, k)))).collect();
+        let s = <Cube as ReferenceElement<3>>::centred_mass(&hex);
+        for a in 0..8 {
+            for b in 0..8 {
+                let same = (0..3).filter(|&k| crate::grid::element::cube::sign(a, k) == crate::grid::element::cube::sign(b, k)).count();
+                let exact = 1.0 * 2f64.powi(same as i32) / 216.0 - 1.0 / 64.0;
+                assert!((s[a][b] - exact).abs() < 1e-15, "{a}{b}: {} vs {exact}", s[a][b]);
+            }
+        }
+        let quad = [[0.0, 0.0], [2.0, 0.1], [1.9, 1.2], [-0.1, 1.0]];
+        for s in [<Simplex as ReferenceElement<2>>::centred_mass(&tri), <Cube as ReferenceElement<2>>::centred_mass(&quad)] {
+            // A constant pressure is not penalised: every row sums to zero.
+            for row in s.iter() {
+                assert!(row.iter().sum::<f64>().abs() < 1e-14);
+            }
+        }
+    }
 }

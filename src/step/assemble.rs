@@ -18,7 +18,7 @@
 use super::locate::Located;
 use crate::formulation::{Local, MAX_LOCAL, PointInput, TrialPoint, irreducible, mixed};
 use crate::grid::element::{Cube, Family, Simplex};
-use crate::grid::{MAX_NODES, Mesh, ReferenceElement};
+use crate::grid::{MAX_NODES, Mesh, ReferenceElement, Shape};
 use crate::linalg::{NONE, Pattern, Scatter};
 use crate::material::{ConstitutiveLaw, Material};
 use crate::particles::Particles;
@@ -250,6 +250,28 @@ fn scatter(
     });
 }
 
+/// Point p's input, with its shape functions `shape` and its element's `nodal` unknowns (node
+/// count, Δu, π).
+fn point_input<'a, const D: usize>(
+    inp: &'a AssemblyInput<'_, D>,
+    p: usize,
+    shape: &'a Shape<D>,
+    nodal: (usize, &'a [[f64; D]; MAX_NODES], &'a [f64; MAX_NODES]),
+) -> PointInput<'a, D> {
+    let ps = inp.particles;
+    let (nn, du, pi) = nodal;
+    PointInput {
+        nn,
+        shape,
+        du,
+        pi,
+        history: &ps.history[p],
+        volume0: ps.volume0[p],
+        law: &inp.materials[ps.material[p] as usize].law,
+        dt: inp.dt,
+    }
+}
+
 /// One element: all its points (their trial states into `trial`, in order), then (mixed) the
 /// element's PPP term.
 fn element<const D: usize>(
@@ -274,21 +296,12 @@ fn element<const D: usize>(
     debug_assert!(local.ndof <= MAX_LOCAL);
     let pts = &loc.order[loc.start[ei] as usize..loc.start[ei + 1] as usize];
     let ps = inp.particles;
+    let law = |p: usize| &inp.materials[ps.material[p] as usize].law;
     if inp.mesh.constant_gradients() {
         // One kinematics for all the element's points (irreducible::add_points_affine).
         let p0 = pts[0] as usize;
         let shape = loc.shape(inp.mesh, p0);
-        let law = |p: usize| &inp.materials[ps.material[p] as usize].law;
-        let first = PointInput {
-            nn,
-            shape: &shape,
-            du: &du_e,
-            pi: &pi_e,
-            history: &ps.history[p0],
-            volume0: ps.volume0[p0],
-            law: law(p0),
-            dt: inp.dt,
-        };
+        let first = point_input(inp, p0, &shape, (nn, &du_e, &pi_e));
         let inverted = |e: crate::formulation::Inverted| InvertedAt { det: e.det, particle: p0 };
         if !inp.mixed {
             let points = pts.iter().map(|&p| (&ps.history[p as usize], ps.volume0[p as usize], law(p as usize)));
@@ -301,16 +314,7 @@ fn element<const D: usize>(
         for (&p, trial) in pts.iter().zip(trial) {
             let p = p as usize;
             let shape = loc.shape(inp.mesh, p);
-            let input = PointInput {
-                nn,
-                shape: &shape,
-                du: &du_e,
-                pi: &pi_e,
-                history: &ps.history[p],
-                volume0: ps.volume0[p],
-                law: &inp.materials[ps.material[p] as usize].law,
-                dt: inp.dt,
-            };
+            let input = point_input(inp, p, &shape, (nn, &du_e, &pi_e));
             let added =
                 if inp.mixed { mixed::add_point(&input, tangent, &mut local) } else { irreducible::add_point(&input, tangent, &mut local) };
             *trial = added.map_err(|e| InvertedAt { det: e.det, particle: p })?;
