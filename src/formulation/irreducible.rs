@@ -54,11 +54,7 @@ pub fn add_points_affine<'a, const D: usize>(
         let be_tr = push(&kin.f, &history.be);
         let r = if tangent {
             let (r, t) = law.update_with_tangent::<D>(&be_tr, history, None, first.dt);
-            for k in 0..D {
-                for l in 0..D {
-                    dtau_v.d[k][l] += t.dtau.d[k][l] * v0;
-                }
-            }
+            dtau_v.add_scaled(&t.dtau, v0);
             r
         } else {
             law.update(&be_tr, history, None, first.dt)

@@ -85,13 +85,9 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
                     local.k[(a * ndn + i) * nd + b * ndn + D] += v0 * col_a[i] * n[b];
                 }
                 // K_πu
-                let gb = kin.grad[b];
+                let d = t.dpi_law.contract(&kin.grad[b]);
                 for k in 0..D {
-                    let mut d = t.dpi_law.d[k][0] * gb[0];
-                    for l in 1..D {
-                        d += t.dpi_law.d[k][l] * gb[l];
-                    }
-                    local.k[(a * ndn + D) * nd + b * ndn + k] += v0 * n[a] * d / bulk;
+                    local.k[(a * ndn + D) * nd + b * ndn + k] += v0 * n[a] * d[k] / bulk;
                 }
                 // K_ππ
                 local.k[(a * ndn + D) * nd + b * ndn + D] += v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
@@ -203,19 +199,10 @@ pub fn add_points_affine<'a, const D: usize>(
         let bulk = law.bulk_modulus();
         let r = if tangent {
             let (r, t) = law.update_with_tangent::<D>(&be_tr, history, Some(pi_h), first.dt);
-            for k in 0..D {
-                for l in 0..D {
-                    dtau_v.d[k][l] += t.dtau.d[k][l] * v0;
-                }
-            }
+            dtau_v.add_scaled(&t.dtau, v0);
             for a in 0..nn {
                 dtau_dp_n[a] += t.dtau_dp * (v0 * n[a]);
-                let w = v0 * n[a] / bulk;
-                for k in 0..D {
-                    for l in 0..D {
-                        dpi_n[a].d[k][l] += w * t.dpi_law.d[k][l];
-                    }
-                }
+                dpi_n[a].add_scaled(&t.dpi_law, v0 * n[a] / bulk);
                 for b in 0..nn {
                     local.k[(a * ndn + D) * nd + b * ndn + D] += v0 * n[a] * n[b] * (t.dpi_law_dp - 1.0) / bulk;
                 }
@@ -241,13 +228,9 @@ pub fn add_points_affine<'a, const D: usize>(
                     local.k[(a * ndn + i) * nd + b * ndn + D] += col[i];
                 }
                 // K_πu
-                let gb = kin.grad[b];
+                let d = dpi_n[a].contract(&kin.grad[b]);
                 for k in 0..D {
-                    let mut d = dpi_n[a].d[k][0] * gb[0];
-                    for l in 1..D {
-                        d += dpi_n[a].d[k][l] * gb[l];
-                    }
-                    local.k[(a * ndn + D) * nd + b * ndn + k] += d;
+                    local.k[(a * ndn + D) * nd + b * ndn + k] += d[k];
                 }
             }
         }

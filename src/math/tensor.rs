@@ -78,6 +78,16 @@ impl<const D: usize> Tangent<D> {
     pub fn zeros() -> Self {
         Self { d: [[Mat3::zeros(); D]; D] }
     }
+
+    /// self += w · other (summing the tangents of an element's points).
+    #[inline]
+    pub fn add_scaled(&mut self, other: &Self, w: f64) {
+        for k in 0..D {
+            for l in 0..D {
+                self.d[k][l] += other.d[k][l] * w;
+            }
+        }
+    }
 }
 
 /// Derivative of a scalar along the basis directions, `d[k][l]`.
@@ -89,6 +99,28 @@ pub struct ScalarTangent<const D: usize> {
 impl<const D: usize> ScalarTangent<D> {
     pub fn zeros() -> Self {
         Self { d: [[0.0; D]; D] }
+    }
+
+    /// self += w · other.
+    #[inline]
+    pub fn add_scaled(&mut self, other: &Self, w: f64) {
+        for k in 0..D {
+            for l in 0..D {
+                self.d[k][l] += w * other.d[k][l];
+            }
+        }
+    }
+
+    /// (Σ_l d[k][l] g_l)_k: the derivative along the gradient g of a shape function.
+    #[inline]
+    pub fn contract(&self, g: &[f64; D]) -> [f64; D] {
+        std::array::from_fn(|k| {
+            let mut v = self.d[k][0] * g[0];
+            for l in 1..D {
+                v += self.d[k][l] * g[l];
+            }
+            v
+        })
     }
 
     pub fn from_directions(mut along: impl FnMut(&Mat3) -> f64) -> Self {

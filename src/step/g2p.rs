@@ -54,6 +54,7 @@ pub fn g2p<const D: usize>(
     let nne = mesh.support_size();
     let Particles { x, u, v, a, f, history, stress, mean_stress, regime, material, .. } = particles;
     let material = &*material;
+    debug_assert_eq!(trial.len(), material.len(), "one trial state per point, from the converged assembly");
     let (travel2, plastic) = (x, u, v, a, f, history, stress, mean_stress, regime)
         .into_par_iter()
         .enumerate()
