@@ -710,7 +710,8 @@ pub struct OutputSpec {
     /// Floating-point values in the VTU files: "single" (Float32) or "double".
     #[serde(default)]
     pub precision: Precision,
-    /// Compressor of the VTU arrays: "lzma" (smallest; ParaView ≥ 5.5) or "zlib" (ParaView ≥ 5.0).
+    /// Compressor of the VTU arrays: "zlib" (fast; ParaView ≥ 5.0) or "lzma" (0.8 of the bytes
+    /// at 14× the time; ParaView ≥ 5.5).
     #[serde(default)]
     pub compression: Compression,
     /// Particle fields of the snapshots; default: all.

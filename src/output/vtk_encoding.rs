@@ -8,13 +8,18 @@
 //! That is what VTK's own writer does by default (`SetDataModeToAppended`, raw encoding), and it
 //! skips base64's third more bytes. Two compressors, as VTK names them:
 //!
-//! - `vtkLZMADataCompressor` (the default): one xz stream per 1 MiB block, LZMA2 at preset 0
-//!   with lc = 0, lp = 2, pb = 2 — literals coded by their position within 4-byte words, which
-//!   suits arrays of Float32 and Int32. On the quick column's snapshots it stores 0.67 of zlib's
-//!   bytes (xz's own measurements: preset 6 gains 3% more at 3.4× the time). Read by VTK ≥ 8.1
-//!   and ParaView ≥ 5.5.
-//! - `vtkZLibDataCompressor` (`output.compression = "zlib"`, for older readers): zlib level 6 in
-//!   VTK's 32 KiB blocks, read by every ParaView ≥ 5.0.
+//! - `vtkZLibDataCompressor` (the default): zlib at level 1 in VTK's 32 KiB blocks, read by
+//!   every ParaView ≥ 5.0. On a snapshot of the seed wall column in flow (22,800 points, all
+//!   fields, 3.06 MB raw; one thread of this machine) level 1 stores 0.483 of the raw bytes in
+//!   15 ms, level 6 0.472 in 124 ms: the 2% of bytes that level 6 saves cost 8× the time.
+//! - `vtkLZMADataCompressor` (`output.compression = "lzma"`, for archives): one xz stream per
+//!   1 MiB block, LZMA2 at preset 0 with lc = 0, lp = 2, pb = 2 — literals coded by their
+//!   position within 4-byte words, which suits arrays of Float32 and Int32. The same snapshot:
+//!   0.380 of the raw bytes (0.79 of zlib's) in 219 ms, 14× zlib's time — at the seed wall
+//!   column's snapshot interval that was 45% of a run's wall time. Read by VTK ≥ 8.1 and
+//!   ParaView ≥ 5.5.
+//!
+//! `talus bench` prints both compressors' time and bytes per point for a snapshot.
 //!
 //! Arrays are compressed in parallel (each on its own, so the file is the same for any thread
 //! count). [`decode`] turns such a file back into vtkio's uncompressed inline form so that vtkio
@@ -31,10 +36,10 @@ use std::io::{Read, Write};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Compression {
-    /// LZMA (xz streams): the smallest files; ParaView ≥ 5.5.
-    #[default]
+    /// LZMA (xz streams): the smallest files, 14× zlib's time; ParaView ≥ 5.5.
     Lzma,
-    /// zlib: any ParaView ≥ 5.0.
+    /// zlib at level 1: fast; any ParaView ≥ 5.0.
+    #[default]
     Zlib,
 }
 
@@ -68,7 +73,7 @@ impl Compression {
                 w.finish()
             }
             Self::Zlib => {
-                let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(raw.len() / 2), flate2::Compression::new(6));
+                let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(raw.len() / 2), flate2::Compression::new(1));
                 e.write_all(raw)?;
                 e.finish()
             }

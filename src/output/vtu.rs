@@ -98,7 +98,7 @@ impl Default for SnapshotFormat {
     fn default() -> Self {
         Self {
             precision: Precision::Single,
-            compression: Compression::Lzma,
+            compression: Compression::Zlib,
             particle_fields: ParticleField::ALL.to_vec(),
             grid_fields: Vec::new(),
         }
