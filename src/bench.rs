@@ -95,6 +95,17 @@ pub fn reset_peak() -> Option<usize> {
 }
 
 pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolverKind, steps: usize, dt: f64) -> anyhow::Result<BenchRow> {
+    Ok(measure_with_points::<D>(n, law, solver, steps, dt)?.0)
+}
+
+/// [`measure`], also returning the points at the end of the timed steps.
+fn measure_with_points<const D: usize>(
+    n: usize,
+    law: &'static str,
+    solver: LinearSolverKind,
+    steps: usize,
+    dt: f64,
+) -> anyhow::Result<(BenchRow, Particles<D>)> {
     let heap0 = reset_peak();
     let h = 1.0 / n as f64;
     let (kind, ppc) = if D == 2 { (ElementKind::Tri3, 3) } else { (ElementKind::Hex8, 8) };
@@ -134,7 +145,7 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         pps.push(p.len() as f64 * passes / r.times.assemble);
         unknowns = r.unknowns;
     }
-    Ok(BenchRow {
+    let row = BenchRow {
         n,
         law,
         solver: match solver {
@@ -153,7 +164,32 @@ pub fn measure<const D: usize>(n: usize, law: &'static str, solver: LinearSolver
         step_s: median(total),
         points_per_s: median(pps),
         bytes_per_point: heap0.map(|h| (PEAK.load(Ordering::Relaxed) - h) as f64 / p.len() as f64),
-    })
+    };
+    Ok((row, p))
+}
+
+/// Milliseconds and bytes per point of one particle snapshot (all fields, Float32) with each
+/// compressor: the median of five writes of the points `p` into a temporary folder.
+pub fn snapshot_timings<const D: usize>(p: &Particles<D>) -> anyhow::Result<Vec<(&'static str, f64, f64)>> {
+    use crate::output::vtk_encoding::Compression;
+    use crate::output::vtu::{SnapshotFormat, write_particles};
+    let dir = std::env::temp_dir().join(format!("talus-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let mut rows = Vec::new();
+    for (name, compression) in [("zlib", Compression::Zlib), ("lzma", Compression::Lzma)] {
+        let path = dir.join(format!("{name}.vtu"));
+        let format = SnapshotFormat { compression, ..Default::default() };
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            let clock = std::time::Instant::now();
+            write_particles(&path, p, 0.0, &format)?;
+            times.push(clock.elapsed().as_secs_f64());
+        }
+        let bytes = std::fs::metadata(&path)?.len() as f64;
+        rows.push((name, median(times) * 1e3, bytes / p.len() as f64));
+    }
+    std::fs::remove_dir_all(&dir)?;
+    Ok(rows)
 }
 
 /// Nanoseconds per call of a law's stress update (with and without tangent) at fixed trial
@@ -294,5 +330,19 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         }
     }
     println!("(first step, with pattern and symbolic analysis, not included; medians of {steps} steps)");
+    // A snapshot of the first size's sand after its steps at the first Δt: fields that vary as
+    // a run's do (a state at rest, all fields uniform, would compress to nothing).
+    let n = sizes[0];
+    let timings = if dim == 2 {
+        snapshot_timings(&measure_with_points::<2>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0])?.1)?
+    } else {
+        snapshot_timings(&measure_with_points::<3>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0])?.1)?
+    };
+    println!();
+    println!("particle snapshot (all fields, Float32; the {n}{} sand above; median of 5 writes):", if dim == 2 { "²" } else { "³" });
+    println!("{:>12} {:>10} {:>12}", "compression", "ms", "bytes/point");
+    for (name, ms, bytes) in timings {
+        println!("{name:>12} {ms:>10.1} {bytes:>12.1}");
+    }
     Ok(())
 }
