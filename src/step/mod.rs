@@ -584,6 +584,8 @@ impl<const D: usize> Stepper<D> {
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
             previous_internal: self.previous_internal,
+            error_tolerance: self.error_tolerance,
+            pressure_length: mesh.characteristic_size() / model.max_bulk_modulus(),
             potential: !mixed && !follower,
             friction: &self.friction,
             friction_mask: &self.friction_mask,

@@ -13,6 +13,29 @@
 //! residual is made a force (× K_max/h) and enters the same norm. The first iterate is the constant-acceleration predictor
 //! Δu = Δt v_n + ½ Δt² a_n.
 //!
+//! Where the time step is error-controlled ([`crate::simulation::step_size`]) Newton also stops
+//! when its own error is a small share of the error the step is allowed. The correction δ_k
+//! solved at iterate x_k estimates x_k's error (x* − x_k = δ_k + O(|δ_k|²) for Newton; within
+//! the contraction R = ‖δ_k‖/‖δ_{k−1}‖ of a reused tangent, ‖x* − x_k‖ ≤ ‖δ_k‖/(1 − R)), so
+//! x_k is accepted, with the states its assembly computed, once
+//!
+//! ```text
+//!   ‖δ_k‖ / (1 − R) ≤ NEWTON_SHARE,   ‖δ‖² = mean over the nodes with mass of
+//!                                             |δ_I|² / (tolerance · |Δu_I| + abs_tolerance · h)²
+//! ```
+//!
+//! (pressure corrections count as the lengths δπ h / K_max), after at least one full,
+//! contracting correction (R < 1). This is the nonlinear solver's test of stiff integrators,
+//! in their weighted norm (CVODE: `nlscoef` = 0.1 of the local error tolerance; Hindmarsh et
+//! al. 2005, ACM TOMS 31): solving the step's equations more exactly than the step itself is
+//! accurate buys nothing. Each node is weighed against its own motion, not by its mass: with
+//! the mass-weighted mean of the step's error estimate a thin, fast sheet of a few points
+//! weighs nothing and is left unconverged — on the quick free column (mixed) its left and
+//! right fronts then parted by 4% of the runout, where the weighted norm keeps them within
+//! 1e-4 (tests/column_collapse.rs). On the seed wall column to rest (dt = "auto") it cut the
+//! Newton iterations from 1,828 to 1,193 (runout +0.5%, deposit edge +0.8%, height +0.2%
+//! against the Δt = 1e-5 s answer). With a fixed Δt only the residual test applies.
+//!
 //! Tangent reuse (`adaptive`, the default): the tangent is assembled and factored at the first
 //! iterate; later iterates assemble only the residual and keep that factorisation as long as each
 //! iteration cuts the residual by at least [`REUSE_RATIO`]. When one does not, the same iterate is
@@ -48,6 +71,9 @@ use crate::model::slip::{PENALTY, response};
 use std::sync::Arc;
 use std::time::Instant;
 
+/// Share of the step's allowed local time-integration error left to Newton's error.
+pub const NEWTON_SHARE: f64 = 0.1;
+
 /// Residual reduction per iteration below which the factored tangent is kept.
 pub const REUSE_RATIO: f64 = 0.05;
 
@@ -73,6 +99,13 @@ pub struct NewtonInput<'a, const D: usize> {
     pub pressure_scale: f64,
     /// ‖f_int‖ of the last converged step (0 at the start).
     pub previous_internal: f64,
+    /// The step's allowed local error (relative to the RMS displacement increment, absolute in
+    /// m) where the time step is error-controlled: Newton then also stops when its own error is
+    /// [`NEWTON_SHARE`] of it (see the module's notes).
+    pub error_tolerance: Option<(f64, f64)>,
+    /// Length per unit pressure correction (h / K_max) with which a mixed formulation's
+    /// pressure corrections enter that error.
+    pub pressure_length: f64,
     /// The equations are the stationarity of a potential (irreducible formulation): the line
     /// search may accept a step by the potential's slope.
     pub potential: bool,
@@ -126,6 +159,10 @@ pub struct NewtonWork {
     plane_k: Vec<f64>,
     /// The friction force of the material on each contact node's wall at the last iterate.
     plane_friction: Vec<f64>,
+    /// Each point's regime at the last printed iterate (verbose runs only).
+    regimes: Vec<u8>,
+    /// Each node's squared correction (error-controlled steps).
+    node_correction: Vec<f64>,
 }
 
 impl NewtonWork {
@@ -167,6 +204,7 @@ pub fn solve<const D: usize>(
     let mut tangent = true;
     let mut applied = 1.0;
     let mut backtracks = 0;
+    let mut last_correction = f64::INFINITY;
     loop {
         let t0 = Instant::now();
         if let Err(e) = assemble(&inp.asm, du, pi, tangent, buf, &mut work.r, &mut work.values) {
@@ -254,7 +292,16 @@ pub fn solve<const D: usize>(
             // The full step raised the residual (or produced NaN): halve it and look again.
             let next = 0.5 * applied;
             if s.verbose {
-                eprintln!("    newton {it:2}: |r| = {res:.4e} above {prev:.4e}: step × {next}");
+                let mut moves = [[0usize; 4]; 4];
+                if buf.trial().len() == work.regimes.len() {
+                    for (t, &b) in buf.trial().iter().zip(&work.regimes) {
+                        moves[b as usize][t.response.regime as usize] += 1;
+                    }
+                }
+                for (a, row) in moves.iter_mut().enumerate() {
+                    row[a] = 0;
+                }
+                eprintln!("    newton {it:2}: |r| = {res:.4e} above {prev:.4e}: step × {next}  moves from→to {moves:?}");
             }
             shift(inp.eq, &work.delta, next - applied, du, pi);
             applied = next;
@@ -271,7 +318,16 @@ pub fn solve<const D: usize>(
         let rel = res / scale.max(f64::MIN_POSITIVE);
         rep.residuals.push(rel);
         if s.verbose {
-            eprintln!("    newton {it:2}: |r| = {res:.4e}  |r|/F = {rel:.4e}{}", if tangent { "  (tangent)" } else { "" });
+            let regimes: Vec<u8> = buf.trial().iter().map(|t| t.response.regime as u8).collect();
+            let switched =
+                if regimes.len() == work.regimes.len() { regimes.iter().zip(&work.regimes).filter(|(a, b)| a != b).count() } else { 0 };
+            let mut count = [0usize; 4];
+            regimes.iter().for_each(|&r| count[r as usize] += 1);
+            work.regimes = regimes;
+            eprintln!(
+                "    newton {it:2}: |r| = {res:.4e}  |r|/F = {rel:.4e}{}  regimes e/p/a/edge {count:?}, {switched} switched",
+                if tangent { "  (tangent)" } else { "" }
+            );
         }
         if !res.is_finite() || (it > 0 && res > 1e8 * scale.max(s.abs_tol)) {
             return Err(StepError::Diverged { iteration: it, residual: res });
@@ -285,6 +341,7 @@ pub fn solve<const D: usize>(
             break;
         }
         prev = res;
+        let full_step = applied == 1.0;
         applied = 1.0;
         backtracks = 0;
         let t1 = Instant::now();
@@ -299,6 +356,23 @@ pub fn solve<const D: usize>(
             solver.solve(&a, &work.rhs, &mut work.delta).map_err(|e| StepError::Linear { iteration: it, message: e.to_string() })?;
         rep.linear_iterations += stats.iterations;
         slope0 = work.delta.iter().zip(&work.r).map(|(d, r)| d * r).sum();
+        if let Some(tolerance) = inp.error_tolerance {
+            // The correction is the iterate's error, to within the contraction R of the last
+            // two: accept the iterate (whose states the assembly holds) once that error is a
+            // small share of the time step's.
+            let correction = correction_ratio(inp, &work.delta, du, tolerance, &mut work.node_correction);
+            let rate = correction / last_correction;
+            last_correction = correction;
+            if it > 0 && full_step && rate < 1.0 && correction / (1.0 - rate) <= NEWTON_SHARE {
+                if s.verbose {
+                    eprintln!("    newton {it:2}: correction {correction:.4e} of the allowed error (contraction {rate:.2e}): accepted");
+                }
+                rep.solve_s += t1.elapsed().as_secs_f64();
+                rep.iterations = it;
+                rep.internal_force = fi.sqrt();
+                return Ok(rep);
+            }
+        }
         for (g, &(node, c)) in inp.eq.iter().enumerate() {
             if (c as usize) < D {
                 du[node as usize][c as usize] += work.delta[g];
@@ -311,6 +385,33 @@ pub fn solve<const D: usize>(
         tangent = !reuse;
     }
     Err(StepError::NotConverged { iterations: s.max_iterations, residual: *rep.residuals.last().unwrap_or(&f64::NAN) })
+}
+
+/// The weighted root mean square over the nodes that carry mass of the correction `delta`, each
+/// node's |δ_I| (a pressure correction δπ counts as the length δπ h / K_max) against its own
+/// allowed error `rel` |Δu_I| + `abs` at the iterate `du` (m): CVODE's weighted norm.
+fn correction_ratio<const D: usize>(
+    inp: &NewtonInput<'_, D>,
+    delta: &[f64],
+    du: &[[f64; D]],
+    (rel, abs): (f64, f64),
+    node: &mut Vec<f64>,
+) -> f64 {
+    node.clear();
+    node.resize(du.len(), 0.0);
+    for (g, &(n, c)) in inp.eq.iter().enumerate() {
+        let d = if (c as usize) < D { delta[g] } else { delta[g] * inp.pressure_length };
+        node[n as usize] += d * d;
+    }
+    let (mut sum, mut count) = (0.0, 0usize);
+    for ((u, &m), &d2) in du.iter().zip(&inp.nodal.mass).zip(node.iter()) {
+        if m > 0.0 {
+            let allowed = rel * u.iter().map(|x| x * x).sum::<f64>().sqrt() + abs;
+            sum += d2 / (allowed * allowed);
+            count += 1;
+        }
+    }
+    (sum / count.max(1) as f64).sqrt()
 }
 
 /// Move the unknowns by `by` × the correction `delta`.
