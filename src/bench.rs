@@ -307,7 +307,20 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         for &n in sizes {
             for law in ["neo_hookean", "drucker_prager", "mohr_coulomb"] {
                 for &s in &solvers {
-                    let r = if dim == 2 { measure::<2>(n, law, s, steps, dt)? } else { measure::<3>(n, law, s, steps, dt)? };
+                    let measured = if dim == 2 { measure::<2>(n, law, s, steps, dt) } else { measure::<3>(n, law, s, steps, dt) };
+                    // A row that fails (a Newton solve that does not converge at this Δt) is a
+                    // result too: say so and go on with the others.
+                    let r = match measured {
+                        Ok(r) => r,
+                        Err(e) => {
+                            println!(
+                                "{dt:>7.0e} {:>5} {law:>14} {:>9}  failed: {e:#}",
+                                format!("{n}{}", if dim == 2 { "²" } else { "³" }),
+                                format!("{s:?}").to_lowercase()
+                            );
+                            continue;
+                        }
+                    };
                     println!(
                         "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>7.3} {:>11.3e} {:>9.0}",
                         dt,
