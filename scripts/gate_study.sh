@@ -24,7 +24,9 @@ run() { # name case [--set ...]
 }
 run instantaneous cases/column_collapse_quick.toml --set solver.dt=1e-4   # the gate runs' step
 for v in 1 2 4; do
-  run "gate-${v}ms" cases/column_collapse_gate.toml --set "rigid_bodies.0.velocity=[0.0,$v.0]" --set "rigid_bodies.1.velocity=[0.0,$v.0]"
+  # All at the instantaneous run's fixed step: on these cells the thin toe's extent moves by a
+  # few per cent with the step sequence (docs/verification.md), more than some speeds differ.
+  run "gate-${v}ms" cases/column_collapse_gate.toml --set solver.dt=1e-4 --set "rigid_bodies.0.velocity=[0.0,$v.0]" --set "rigid_bodies.1.velocity=[0.0,$v.0]"
 done
 
 {
