@@ -299,6 +299,7 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
         "points/s",
         "B/point"
     );
+    let cells = |n: usize| format!("{n}{}", if dim == 2 { "²" } else { "³" });
     let mut solvers = solvers.to_vec();
     if iterative && !solvers.contains(&LinearSolverKind::Iterative) {
         solvers.push(LinearSolverKind::Iterative);
@@ -313,18 +314,14 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
                     let r = match measured {
                         Ok(r) => r,
                         Err(e) => {
-                            println!(
-                                "{dt:>7.0e} {:>5} {law:>14} {:>9}  failed: {e:#}",
-                                format!("{n}{}", if dim == 2 { "²" } else { "³" }),
-                                format!("{s:?}").to_lowercase()
-                            );
+                            println!("{dt:>7.0e} {:>5} {law:>14} {:>9}  failed: {e:#}", cells(n), format!("{s:?}").to_lowercase());
                             continue;
                         }
                     };
                     println!(
                         "{:>7.0e} {:>5} {:>14} {:>9} {:>9} {:>8} {:>8.1} {:>9.2} {:>11.2} {:>11.2} {:>9.2} {:>7.3} {:>11.3e} {:>9.0}",
                         dt,
-                        format!("{n}{}", if dim == 2 { "²" } else { "³" }),
+                        cells(n),
                         r.law,
                         r.solver,
                         r.unknowns,
@@ -347,12 +344,19 @@ pub fn run(dim: usize, sizes: &[usize], steps: usize, iterative: bool, dts: &[f6
     // a run's do (a state at rest, all fields uniform, would compress to nothing).
     let n = sizes[0];
     let timings = if dim == 2 {
-        snapshot_timings(&measure_with_points::<2>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0])?.1)?
+        measure_with_points::<2>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0]).map(|(_, p)| snapshot_timings(&p))
     } else {
-        snapshot_timings(&measure_with_points::<3>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0])?.1)?
+        measure_with_points::<3>(n, "drucker_prager", LinearSolverKind::Direct, steps, dts[0]).map(|(_, p)| snapshot_timings(&p))
     };
     println!();
-    println!("particle snapshot (all fields, Float32; the {n}{} sand above; median of 5 writes):", if dim == 2 { "²" } else { "³" });
+    let timings = match timings {
+        Ok(t) => t?,
+        Err(e) => {
+            println!("particle snapshot: not measured ({e:#})");
+            return Ok(());
+        }
+    };
+    println!("particle snapshot (all fields, Float32; the {} sand above; median of 5 writes):", cells(n));
     println!("{:>12} {:>10} {:>12}", "compression", "ms", "bytes/point");
     for (name, ms, bytes) in timings {
         println!("{name:>12} {ms:>10.1} {bytes:>12.1}");

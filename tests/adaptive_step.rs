@@ -1,6 +1,7 @@
 //! Adaptive time steps (`solver.dt = "auto"`, src/simulation/step_size.rs): a vibrating bar
 //! followed to a stated tolerance, the error falling with the tolerance at the rate the
-//! integrator's order gives; a granular column whose answer at the default tolerance matches
+//! integrator's order gives; Newton stopped at a share of the step's error (the default) against
+//! Newton to the residual tolerance; a granular column whose answer at the default tolerance matches
 //! small fixed steps.
 
 mod common;
@@ -13,8 +14,8 @@ use talus::step::StepSettings;
 
 /// The bar of tests/dynamics.rs (fixed at x = 0, L = 1 m, E = 1 MPa, ρ = 1000 kg/m³, ν = 0) in
 /// its first mode, 20 triangle cells along it. Advances to each of `samples` (s) in turn and
-/// returns the tip displacement there, the steps taken and the rejections.
-fn bar(control: StepControl, samples: &[f64]) -> (Vec<f64>, u64, u64) {
+/// returns the tip displacement there, the steps taken, the rejections and the Newton iterations.
+fn bar(control: StepControl, samples: &[f64]) -> (Vec<f64>, u64, u64, u64) {
     let (l, e, rho) = (1.0f64, 1e6f64, 1000.0f64);
     let h = l / 20.0;
     let mesh = grid([0.0, 0.0], [1.25 * l, 2.0 * h], h, ElementKind::Tri3, Diagonal::Right);
@@ -33,7 +34,7 @@ fn bar(control: StepControl, samples: &[f64]) -> (Vec<f64>, u64, u64) {
         sim.advance_to(t, &mut ()).unwrap();
         u.push(tip.iter().map(|&i| sim.particles.u[i][0]).sum::<f64>() / tip.len() as f64);
     }
-    (u, sim.steps, sim.stats.rejected_steps)
+    (u, sim.steps, sim.stats.rejected_steps, sim.stats.newton_iterations)
 }
 
 #[test]
@@ -45,7 +46,7 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
     let samples: Vec<f64> = (1..=16).map(|k| k as f64 * period / 8.0).collect();
     // Reference: the same bar at 800 fixed steps a period (time error (ωΔt)²/12 ≈ 5e-6 of the
     // phase per radian, far below what is measured here).
-    let (reference, _, _) = bar(StepControl::fixed(period / 800.0, 0), &samples);
+    let (reference, ..) = bar(StepControl::fixed(period / 800.0, 0), &samples);
     let auto = |tolerance: f64| {
         // The absolute floor off: the relative tolerance alone sets the steps.
         let a = Adaptive {
@@ -53,11 +54,12 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
             abs_tolerance: 1e-12,
             cell_fraction: 0.5,
             plastic_increment: f64::INFINITY,
+            newton_share: talus::step::newton::NEWTON_SHARE,
             min: period * 1e-5,
             max: period / 8.0,
             cell: 0.05,
         };
-        let (u, steps, rejected) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
+        let (u, steps, rejected, _) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
         let error = u.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / amplitude;
         eprintln!("tolerance {tolerance:.1e}: {steps} steps ({rejected} rejected), largest tip error {error:.3e} of the amplitude");
         (error, steps)
@@ -76,6 +78,39 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
     let gain = coarse.0 / fine.0;
     assert!((2.25..3.4).contains(&steps), "steps ×{steps:.2} for a tolerance /8");
     assert!(gain > 6.0, "error ÷{gain:.2} for a tolerance /8");
+}
+
+#[test]
+fn newton_stops_at_a_share_of_the_step_s_error() {
+    let omega = std::f64::consts::PI / 2.0 * (1e6f64 / 1000.0).sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let amplitude = 0.01 / omega;
+    let samples: Vec<f64> = (1..=16).map(|k| k as f64 * period / 8.0).collect();
+    let run = |newton_share: f64| {
+        let a = Adaptive {
+            tolerance: 1e-2,
+            abs_tolerance: 1e-12,
+            cell_fraction: 0.5,
+            plastic_increment: f64::INFINITY,
+            newton_share,
+            min: period * 1e-5,
+            max: period / 8.0,
+            cell: 0.05,
+        };
+        let (u, steps, _, iterations) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
+        eprintln!("newton_share {newton_share}: {steps} steps, {iterations} Newton iterations");
+        (u, iterations)
+    };
+    // Newton to the residual tolerance (1e-10) against Newton stopped at a tenth of the step's
+    // allowed error (the default): measured 105 against 54 iterations in 54 steps each.
+    let ((full, full_iterations), (early, early_iterations)) = (run(0.0), run(0.1));
+    assert!(early_iterations < full_iterations, "{early_iterations} iterations with the share, {full_iterations} without");
+    // Each step's Newton error is at most 0.1 × tolerance of its motion; as the time errors,
+    // they add over the 8 amplitudes travelled: the two runs differ by at most
+    // 0.1 × 8 × 1e-2 of the amplitude (measured: 3.5e-8).
+    let differ = full.iter().zip(&early).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / amplitude;
+    eprintln!("tips differ by {differ:.3e} of the amplitude");
+    assert!(differ <= 0.1 * 8.0 * 1e-2, "tips differ by {differ:.3e} of the amplitude");
 }
 
 #[test]

@@ -119,6 +119,9 @@ fn time_step<const D: usize>(
         c.positive("solver.adaptive.plastic_increment", p)?;
     }
     let plastic_increment = spec.plastic_increment.unwrap_or(f64::INFINITY);
+    let newton_share = spec.newton_share.unwrap_or(crate::step::newton::NEWTON_SHARE);
+    // Newton's error is a part of the step's: at least none of it, less than all of it.
+    c.require((0.0..1.0).contains(&newton_share), "solver.adaptive.newton_share", newton_share, "is outside [0, 1)")?;
     for (key, v) in [
         ("solver.adaptive.tolerance", tolerance),
         ("solver.adaptive.abs_tolerance", abs_tolerance),
@@ -134,7 +137,10 @@ fn time_step<const D: usize>(
         c.require(m >= start, "solver.adaptive.max", m, &format!("is below the first step solver.adaptive.start = {start:e} s"))?;
     }
     c.require(sv.end_time / min <= 1e9, "solver.adaptive.min", min, "allows more than 1e9 steps")?;
-    Ok((start, Some(crate::simulation::Adaptive { tolerance, abs_tolerance, cell_fraction, plastic_increment, min, max, cell })))
+    Ok((
+        start,
+        Some(crate::simulation::Adaptive { tolerance, abs_tolerance, cell_fraction, plastic_increment, newton_share, min, max, cell }),
+    ))
 }
 
 impl Checker<'_> {

@@ -654,6 +654,10 @@ pub struct AdaptiveSpec {
     /// Largest plastic shear increment √2 Δγ of a point in one step (default: no limit).
     #[serde(default)]
     pub plastic_increment: Option<f64>,
+    /// Share of the allowed error left to Newton's own error (default 0.1; 0: solve every step
+    /// to the residual tolerance).
+    #[serde(default)]
+    pub newton_share: Option<f64>,
 }
 
 fn default_formulation() -> Formulation {

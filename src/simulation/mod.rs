@@ -203,6 +203,7 @@ impl<const D: usize> Simulation<D> {
                 Some(a) if dt > a.min * (1.0 + 1e-9) => Some(a.error_tolerance()),
                 _ => None,
             };
+            self.stepper.newton_share = adaptive.map_or(0.0, |a| a.newton_share);
             let start = self.time;
             let mut record = StepRecord {
                 step: self.steps,

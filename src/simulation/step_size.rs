@@ -60,6 +60,10 @@ pub struct Adaptive {
     pub cell_fraction: f64,
     /// Largest plastic shear increment √2 Δγ of a point per step (∞: no limit).
     pub plastic_increment: f64,
+    /// Share of the allowed error left to Newton's own error: Newton stops once its iterate is
+    /// that close (0: every step is solved to the residual tolerance; see
+    /// [`crate::step::newton`]).
+    pub newton_share: f64,
     pub min: f64,
     pub max: f64,
     /// Cell size h (m).
@@ -202,7 +206,16 @@ mod tests {
     use super::*;
 
     fn control() -> Adaptive {
-        Adaptive { tolerance: 1e-2, abs_tolerance: 1e-3, cell_fraction: 0.5, plastic_increment: 0.02, min: 1e-6, max: 1e-2, cell: 0.01 }
+        Adaptive {
+            tolerance: 1e-2,
+            abs_tolerance: 1e-3,
+            cell_fraction: 0.5,
+            plastic_increment: 0.02,
+            newton_share: 0.1,
+            min: 1e-6,
+            max: 1e-2,
+            cell: 0.01,
+        }
     }
 
     /// A step of increment 1 mm and error `error` (m); allowed: 1e-2 × 1e-3 + 1e-3 × 0.01 = 2e-5 m.

@@ -296,6 +296,8 @@ pub struct Stepper<const D: usize> {
     /// relative × increment + absolute fails with [`StepError::Inaccurate`], leaving the points
     /// untouched (None: never).
     pub error_tolerance: Option<(f64, f64)>,
+    /// Where the error is controlled, the share of it left to Newton's own error (0: none).
+    pub newton_share: f64,
     located: Located<D>,
     nodal: NodalFields<D>,
     system: Option<System>,
@@ -342,6 +344,7 @@ impl<const D: usize> Stepper<D> {
         Self {
             settings,
             error_tolerance: None,
+            newton_share: 0.0,
             located: Located::default(),
             nodal: NodalFields::default(),
             system: None,
@@ -584,7 +587,8 @@ impl<const D: usize> Stepper<D> {
             symmetric,
             pressure_scale: model.max_bulk_modulus() / mesh.characteristic_size(),
             previous_internal: self.previous_internal,
-            error_tolerance: self.error_tolerance,
+            error_tolerance: self.error_tolerance.filter(|_| self.newton_share > 0.0),
+            newton_share: self.newton_share,
             pressure_length: mesh.characteristic_size() / model.max_bulk_modulus(),
             potential: !mixed && !follower,
             friction: &self.friction,

@@ -20,7 +20,7 @@
 //! x_k is accepted, with the states its assembly computed, once
 //!
 //! ```text
-//!   ‖δ_k‖ / (1 − R) ≤ NEWTON_SHARE,   ‖δ‖² = mean over the nodes with mass of
+//!   ‖δ_k‖ / (1 − R) ≤ newton_share,  ‖δ‖² = mean over the nodes with mass of
 //!                                             |δ_I|² / (tolerance · |Δu_I| + abs_tolerance · h)²
 //! ```
 //!
@@ -31,8 +31,8 @@
 //! accurate buys nothing. Each node is weighed against its own motion, not by its mass: with
 //! the mass-weighted mean of the step's error estimate a thin, fast sheet of a few points
 //! weighs nothing and is left unconverged — on the quick free column (mixed) its left and
-//! right fronts then parted by 4% of the runout, where the weighted norm keeps them within
-//! 1e-4 (tests/column_collapse.rs). On the seed wall column to rest (dt = "auto") it cut the
+//! right fronts then parted by 4% of the runout, where the weighted norm keeps them equal to
+//! 3e-5 (tests/column_collapse.rs). On the seed wall column to rest (dt = "auto") it cut the
 //! Newton iterations from 1,828 to 1,193 (runout +0.5%, deposit edge +0.8%, height +0.2%
 //! against the Δt = 1e-5 s answer). With a fixed Δt only the residual test applies.
 //!
@@ -71,7 +71,7 @@ use crate::model::slip::{PENALTY, response};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Share of the step's allowed local time-integration error left to Newton's error.
+/// The default share of the step's allowed local time-integration error left to Newton's error.
 pub const NEWTON_SHARE: f64 = 0.1;
 
 /// Residual reduction per iteration below which the factored tangent is kept.
@@ -99,10 +99,13 @@ pub struct NewtonInput<'a, const D: usize> {
     pub pressure_scale: f64,
     /// ‖f_int‖ of the last converged step (0 at the start).
     pub previous_internal: f64,
-    /// The step's allowed local error (relative to the RMS displacement increment, absolute in
+    /// The step's allowed local error (relative to the displacement increment, and its floor in
     /// m) where the time step is error-controlled: Newton then also stops when its own error is
-    /// [`NEWTON_SHARE`] of it (see the module's notes).
+    /// `newton_share` of it, node by node (see the module's notes; None: the residual test
+    /// alone).
     pub error_tolerance: Option<(f64, f64)>,
+    /// Share of that error left to Newton's own ([`NEWTON_SHARE`] by default).
+    pub newton_share: f64,
     /// Length per unit pressure correction (h / K_max) with which a mixed formulation's
     /// pressure corrections enter that error.
     pub pressure_length: f64,
@@ -363,7 +366,7 @@ pub fn solve<const D: usize>(
             let correction = correction_ratio(inp, &work.delta, du, tolerance, &mut work.node_correction);
             let rate = correction / last_correction;
             last_correction = correction;
-            if it > 0 && full_step && rate < 1.0 && correction / (1.0 - rate) <= NEWTON_SHARE {
+            if it > 0 && full_step && rate < 1.0 && correction / (1.0 - rate) <= inp.newton_share {
                 if s.verbose {
                     eprintln!("    newton {it:2}: correction {correction:.4e} of the allowed error (contraction {rate:.2e}): accepted");
                 }
