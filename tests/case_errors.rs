@@ -74,6 +74,7 @@ fn bad_values_name_key_and_value() {
     expect(&["solver.dt=\"auto\"", "solver.adaptive.start=1e-3", "solver.adaptive.max=1e-4"], &["solver.adaptive.max", "0.0001", "below"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.plastic_increment=0.0"], &["solver.adaptive.plastic_increment", "0.0", "positive"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.newton_share=1.5"], &["solver.adaptive.newton_share", "1.5", "outside [0, 1)"]);
+    expect(&["materials.sand.tension_smoothing=-1.0"], &["tension_smoothing", "-1.0", "≥ 0 Pa"]);
     expect(&["solver.dt=\"auto\"", "solver.adaptive.tolerence=1e-3"], &["solver.adaptive", "unknown field `tolerence`"]);
     expect(&["solver.transfer=\"apic\"", "solver.pic_fraction=0.1"], &["solver.pic_fraction", "0.1", "apic"]);
     expect(&["solver.transfer=\"affine\""], &["solver.transfer", "affine"]);

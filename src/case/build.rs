@@ -287,10 +287,21 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         };
         let law = match m {
             MaterialSpec::NeoHookean { .. } => Law::NeoHookean(NeoHookean::from_youngs(youngs, poisson)),
-            MaterialSpec::DruckerPrager { friction_angle, friction_coefficient, dilatancy_angle, cohesion, hardening_modulus, .. } => {
+            MaterialSpec::DruckerPrager {
+                friction_angle,
+                friction_coefficient,
+                dilatancy_angle,
+                cohesion,
+                hardening_modulus,
+                tension_smoothing,
+                ..
+            } => {
                 let (phi, psi) = strength(friction_angle, friction_coefficient, *dilatancy_angle, *cohesion)?;
                 c.require(hardening_modulus.is_finite(), &key("hardening_modulus"), hardening_modulus, "must be finite")?;
+                let w = *tension_smoothing;
+                c.require(w.is_finite() && w >= 0.0, &key("tension_smoothing"), w, "must be ≥ 0 Pa")?;
                 let mut dp = DruckerPrager::new(youngs, poisson, phi, psi, *cohesion);
+                dp.tension_smoothing = w;
                 dp.hardening = LinearHardening { kappa0: *cohesion, modulus: *hardening_modulus };
                 Law::DruckerPrager(dp)
             }

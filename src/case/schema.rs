@@ -324,6 +324,10 @@ pub enum MaterialSpec {
         /// dκ/dε_p (Pa); negative softens (down to κ = 0).
         #[serde(default)]
         hardening_modulus: f64,
+        /// Width (Pa) over which the mixed formulation's transmitted pressure meets the tension
+        /// cut-off (0: a kink).
+        #[serde(default)]
+        tension_smoothing: f64,
     },
     /// Mohr-Coulomb with Hencky elasticity, perfectly plastic.
     MohrCoulomb {

@@ -196,7 +196,7 @@ impl MuI {
     }
 
     fn transmitted(&self, be_trial: &Mat3, pi_h: f64) -> (f64, f64, f64) {
-        transmitted_pressure(0.0, self.elastic.bulk, volumetric_split(be_trial).0, pi_h)
+        transmitted_pressure(0.0, self.elastic.bulk, volumetric_split(be_trial).0, pi_h, 0.0)
     }
 }
 

@@ -36,6 +36,9 @@ pub struct DruckerPrager {
     pub hardening: LinearHardening,
     /// μ_ψ = cone_coefficient(ψ) of the plastic potential (ψ: dilatancy angle).
     pub dilatancy: f64,
+    /// Width (Pa) over which the mixed formulation's transmitted pressure meets the tension
+    /// cut-off (0: a kink; see [`crate::material::transmitted`]).
+    pub tension_smoothing: f64,
 }
 
 impl DruckerPrager {
@@ -47,6 +50,7 @@ impl DruckerPrager {
             yield_criterion: DruckerPragerYield::from_friction_angle(friction),
             hardening: LinearHardening::perfect(kappa),
             dilatancy: cone_coefficient(dilatancy),
+            tension_smoothing: 0.0,
         }
     }
 
@@ -64,7 +68,7 @@ impl DruckerPrager {
     /// pressure π_h, with its derivatives (∂/∂θ_tr, ∂/∂π_h): see [`crate::material::transmitted`].
     pub fn transmitted(&self, be_trial: &Mat3, history: &History, pi_h: f64) -> (f64, f64, f64) {
         let theta = crate::math::tensor::volumetric_split(be_trial).0;
-        transmitted_pressure(self.tension_cut(history), self.elastic.bulk, theta, pi_h)
+        transmitted_pressure(self.tension_cut(history), self.elastic.bulk, theta, pi_h, self.tension_smoothing)
     }
 
     fn response(&self, st: &ReturnState) -> Response {

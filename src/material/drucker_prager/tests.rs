@@ -156,6 +156,9 @@ fn tangent_matches_central_differences_in_every_regime() {
         ("cohesive+hardening", with(800.0, 2e4, 0.0)),
         ("dilatant", with(500.0, 0.0, 8.0)),
         ("softening", with(800.0, -2e4, 0.0)),
+        // The mixed states' transmitted pressure near the cut, smoothed (π_h = −2e3 Pa is 4 w
+        // from the cut, where the logistic weight is 0.98: both branches' terms enter).
+        ("tension smoothing", DruckerPrager { tension_smoothing: 500.0, ..seed_sand() }),
     ];
     for (lname, dp) in laws {
         for (name, be, p, regime) in regime_states() {

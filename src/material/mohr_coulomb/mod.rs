@@ -72,7 +72,7 @@ impl MohrCoulomb {
         let theta_tr = spectral.theta();
         let s_tr = self.elastic.deviator(&spectral.eps);
         let cut = self.hexagon.apex();
-        let transmitted = pressure.map(|p| transmitted_pressure(cut, k, theta_tr, p));
+        let transmitted = pressure.map(|p| transmitted_pressure(cut, k, theta_tr, p, 0.0));
         let mean = transmitted.map_or(k * theta_tr, |t| t.0);
         let mut order = [0, 1, 2];
         order.sort_by(|&a, &b| s_tr[b].total_cmp(&s_tr[a]));

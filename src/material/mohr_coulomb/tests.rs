@@ -78,7 +78,7 @@ proptest! {
         // Mixed: the mean stress is the transmitted pressure (π_h itself in compression).
         if let Some(p) = pressure {
             let theta = volumetric_split(&be).0;
-            let (pt, _, _) = transmitted_pressure(mc.hexagon.apex(), mc.elastic.bulk, theta, p);
+            let (pt, _, _) = transmitted_pressure(mc.hexagon.apex(), mc.elastic.bulk, theta, p, 0.0);
             prop_assert!((r.tau.trace() / 3.0 - pt).abs() <= tol);
         }
     }
