@@ -37,29 +37,37 @@ fn bar(control: StepControl, samples: &[f64]) -> (Vec<f64>, u64, u64, u64) {
     (u, sim.steps, sim.stats.rejected_steps, sim.stats.newton_iterations)
 }
 
-#[test]
-fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
+/// The bar's first-mode period and amplitude (s, m), and two periods sampled every eighth.
+fn bar_mode() -> (f64, f64, Vec<f64>) {
     let omega = std::f64::consts::PI / 2.0 * (1e6f64 / 1000.0).sqrt();
     let period = 2.0 * std::f64::consts::PI / omega;
-    let amplitude = 0.01 / omega;
-    // Two periods, sampled every eighth.
-    let samples: Vec<f64> = (1..=16).map(|k| k as f64 * period / 8.0).collect();
+    (period, 0.01 / omega, (1..=16).map(|k| k as f64 * period / 8.0).collect())
+}
+
+/// Adaptive steps for the bar at `tolerance`, with the absolute floor off (the relative
+/// tolerance alone sets the steps).
+fn bar_auto(period: f64, tolerance: f64, newton_share: f64) -> StepControl {
+    let a = Adaptive {
+        tolerance,
+        abs_tolerance: 1e-12,
+        cell_fraction: 0.5,
+        plastic_increment: f64::INFINITY,
+        newton_share,
+        min: period * 1e-5,
+        max: period / 8.0,
+        cell: 0.05,
+    };
+    StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }
+}
+
+#[test]
+fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
+    let (period, amplitude, samples) = bar_mode();
     // Reference: the same bar at 800 fixed steps a period (time error (ωΔt)²/12 ≈ 5e-6 of the
     // phase per radian, far below what is measured here).
     let (reference, ..) = bar(StepControl::fixed(period / 800.0, 0), &samples);
     let auto = |tolerance: f64| {
-        // The absolute floor off: the relative tolerance alone sets the steps.
-        let a = Adaptive {
-            tolerance,
-            abs_tolerance: 1e-12,
-            cell_fraction: 0.5,
-            plastic_increment: f64::INFINITY,
-            newton_share: talus::step::newton::NEWTON_SHARE,
-            min: period * 1e-5,
-            max: period / 8.0,
-            cell: 0.05,
-        };
-        let (u, steps, rejected, _) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
+        let (u, steps, rejected, _) = bar(bar_auto(period, tolerance, talus::step::newton::NEWTON_SHARE), &samples);
         let error = u.iter().zip(&reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / amplitude;
         eprintln!("tolerance {tolerance:.1e}: {steps} steps ({rejected} rejected), largest tip error {error:.3e} of the amplitude");
         (error, steps)
@@ -82,22 +90,9 @@ fn a_vibrating_bar_is_followed_to_the_tolerance_asked() {
 
 #[test]
 fn newton_stops_at_a_share_of_the_step_s_error() {
-    let omega = std::f64::consts::PI / 2.0 * (1e6f64 / 1000.0).sqrt();
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let amplitude = 0.01 / omega;
-    let samples: Vec<f64> = (1..=16).map(|k| k as f64 * period / 8.0).collect();
+    let (period, amplitude, samples) = bar_mode();
     let run = |newton_share: f64| {
-        let a = Adaptive {
-            tolerance: 1e-2,
-            abs_tolerance: 1e-12,
-            cell_fraction: 0.5,
-            plastic_increment: f64::INFINITY,
-            newton_share,
-            min: period * 1e-5,
-            max: period / 8.0,
-            cell: 0.05,
-        };
-        let (u, steps, _, iterations) = bar(StepControl { dt: period / 1000.0, max_step_cuts: 5, adaptive: Some(a) }, &samples);
+        let (u, steps, _, iterations) = bar(bar_auto(period, 1e-2, newton_share), &samples);
         eprintln!("newton_share {newton_share}: {steps} steps, {iterations} Newton iterations");
         (u, iterations)
     };
