@@ -29,8 +29,10 @@
 //! O(w e^(−|π_cut − π_r|/w)) elsewhere: a transmitted pressure at most w ln 2 more compressive
 //! within a few w of the cut. On the seed wall column (mixed, dt = "auto", to rest) w = 100 Pa
 //! — the hydrostatic pressure of about one cell of sand — took the step cuts from 58 to 1, the
-//! Newton iterations from 4,945 to 3,076 and the wall time from 154 to 70 s, runout 2.795
-//! against 2.726 and H_f/l₀ 1.052 against 1.071 (the unsmoothed Δt = 1e-5 s run: 2.769, 1.043).
+//! Newton iterations from 4,945 to 3,076 and the wall time from 154 to 70 s; against its own
+//! Δt = 1e-5 s run the smoothed auto run is within 0.6% on runout, deposit edge and H_f (the
+//! unsmoothed one: −0.4%, +2.5%, +2.4%), and smoothing itself moves the Δt = 1e-5 s answer by
+//! +1.5%, +1.8%, +1.1% (runout 2.777 against 2.736).
 
 use super::PointTangent;
 use super::neo_hookean::{ElasticTrial, ElasticTrialDerivative, NeoHookean};
