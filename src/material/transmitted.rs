@@ -44,9 +44,9 @@ pub fn transmitted_pressure(cut: f64, bulk: f64, theta_trial: f64, pi_h: f64, sm
     let relieved = pi_h + opening.max(0.0);
     if smoothing > 0.0 {
         let x = (cut - relieved) / smoothing;
-        // ln(1 + eˣ) and σ(x) = eˣ/(1 + eˣ) without overflow.
+        // ln(1 + eˣ) without overflow, and σ(x) = eˣ/(1 + eˣ) = 1 − e^(−ln(1 + eˣ)) from it.
         let softplus = x.max(0.0) + (-x.abs()).exp().ln_1p();
-        let sigma = if x >= 0.0 { 1.0 / (1.0 + (-x).exp()) } else { x.exp() / (1.0 + x.exp()) };
+        let sigma = -(-softplus).exp_m1();
         let dtheta = if opening > 0.0 { sigma * bulk } else { 0.0 };
         return (cut - smoothing * softplus, dtheta, sigma);
     }
