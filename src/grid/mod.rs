@@ -57,6 +57,8 @@ pub struct Mesh<const D: usize> {
     /// The GIMP supports and domain rule, when the mesh interpolates with that basis
     /// ([`Self::use_gimp`]); None: each element's own shape functions.
     gimp: Option<(Gimp<D>, Domain)>,
+    /// [`Self::characteristic_size`], formed once (the elements never move).
+    characteristic: f64,
 }
 
 /// How a GIMP point's domain is sized (see [`gimp`]).
@@ -105,6 +107,7 @@ impl<const D: usize> Mesh<D> {
             locator: structured.map_or(Locator::None, Locator::Structured),
             structured,
             gimp: None,
+            characteristic: f64::NAN,
         };
         m.precompute();
         m
@@ -114,6 +117,9 @@ impl<const D: usize> Mesh<D> {
         if self.kind.family() == Family::Simplex {
             self.simplex = (0..self.n_elements()).map(|e| SimplexGeometry::new(&self.corners(e)[..D + 1])).collect();
         }
+        let total: f64 = (0..self.n_elements()).map(|e| self.element_measure(e)).sum();
+        let mean = total / self.n_elements() as f64 * self.elements_per_cell();
+        self.characteristic = if D == 2 { mean.sqrt() } else { mean.cbrt() };
     }
 
     pub fn n_elements(&self) -> usize {
@@ -415,9 +421,7 @@ impl<const D: usize> Mesh<D> {
     /// A characteristic element size: the side of the cube (square) of the mean cell volume,
     /// counting a split cube's simplices as one cell (2 triangles, 6 tetrahedra).
     pub fn characteristic_size(&self) -> f64 {
-        let total: f64 = (0..self.n_elements()).map(|e| self.element_measure(e)).sum();
-        let mean = total / self.n_elements() as f64 * self.elements_per_cell();
-        if D == 2 { mean.sqrt() } else { mean.cbrt() }
+        self.characteristic
     }
 
     /// Elements of the kind that make one square or cube cell (2 triangles, 6 tetrahedra).

@@ -25,7 +25,7 @@
 //! the second from the rotation of the eigenvectors, δnₐ = Σ_{b≠a} δb̂_bₐ/(λₐ − λ_b) n_b. For
 //! (nearly) equal λₐ = λ_b the quotient is replaced by its limit (Cₐₐ − C_bₐ)/(2λₐ).
 
-use crate::math::tensor::{Mat3, sym};
+use crate::math::tensor::{Mat3, ScalarTangent, Tangent, sym};
 
 /// Hencky elastic law (bulk modulus K, shear modulus G, both in Pa).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,7 +50,7 @@ pub struct Spectral {
 impl Spectral {
     pub fn of(b: &Mat3) -> Self {
         let b = sym(b);
-        let plane = b[(0, 2)] == 0.0 && b[(1, 2)] == 0.0;
+        let plane = b[(0, 2)].abs() + b[(1, 2)].abs() == 0.0;
         let (lambda, q) = if plane { plane_eigen(&b) } else { general_eigen(&b) };
         Self { lambda, q, eps: lambda.map(|l| 0.5 * l.ln()), plane }
     }
@@ -96,14 +96,19 @@ impl Spectral {
 
     /// [`Self::derivative`] for a plane state along an in-plane direction.
     fn plane_derivative(&self, tau: &[f64; 3], c: &[[f64; 3]; 3], k: usize, l: usize) -> (Mat3, [f64; 3]) {
+        self.plane_direction(self.rotation_factor(tau, c, 0, 1), c, k, l)
+    }
+
+    /// The plane derivative along e_k ⊗ e_l with the in-plane rotation factor `rf` given. There
+    /// δb̂ₐₐ = 2 λₐ L̂ₐₐ, so δεₐ = L̂ₐₐ = Q_kₐ Q_lₐ exactly.
+    #[inline]
+    fn plane_direction(&self, rf: f64, c: &[[f64; 3]; 3], k: usize, l: usize) -> (Mat3, [f64; 3]) {
         let q = &self.q;
         let lam = &self.lambda;
-        let lh = |a: usize, b: usize| q[(k, a)] * q[(l, b)];
-        let db = |a: usize, b: usize| lh(a, b) * lam[b] + lam[a] * lh(b, a);
-        let deps = [db(0, 0) / (2.0 * lam[0]), db(1, 1) / (2.0 * lam[1]), 0.0];
+        let deps = [q[(k, 0)] * q[(l, 0)], q[(k, 1)] * q[(l, 1)], 0.0];
         let d = |a: usize| c[a][0] * deps[0] + c[a][1] * deps[1];
         let (d00, d11, d22) = (d(0), d(1), d(2));
-        let d01 = self.rotation_factor(tau, c, 0, 1) * db(0, 1);
+        let d01 = rf * (q[(k, 0)] * q[(l, 1)] * lam[1] + lam[0] * q[(k, 1)] * q[(l, 0)]);
         // R D Rᵀ with R the in-plane block of Q.
         let (r00, r01, r10, r11) = (q[(0, 0)], q[(0, 1)], q[(1, 0)], q[(1, 1)]);
         let (a00, a01, a10, a11) = (r00 * d00 + r01 * d01, r00 * d01 + r01 * d11, r10 * d00 + r11 * d01, r10 * d01 + r11 * d11);
@@ -111,6 +116,27 @@ impl Spectral {
         let m01 = a00 * r10 + a01 * r11;
         let m11 = a10 * r10 + a11 * r11;
         (Mat3::new(m00, m01, 0.0, m01, m11, 0.0, 0.0, 0.0, d22), deps)
+    }
+
+    /// The whole spatial tangent of τ = Σ τₐ nₐ⊗nₐ over the D directions of the kinematics, and
+    /// of a scalar s(ε) with ∂s/∂ε_b = `ds`: [`Self::derivative`] along every e_k ⊗ e_l, with
+    /// what the directions share (the rotation factor of a plane state) formed once.
+    #[inline]
+    pub fn tangent<const D: usize>(&self, tau: &[f64; 3], c: &[[f64; 3]; 3], ds: &[f64; 3]) -> (Tangent<D>, ScalarTangent<D>) {
+        let mut dtau = Tangent::zeros();
+        let mut dscalar = ScalarTangent::zeros();
+        let rf = self.plane.then(|| self.rotation_factor(tau, c, 0, 1));
+        for k in 0..D {
+            for l in 0..D {
+                let (dt, deps) = match rf {
+                    Some(rf) if k < 2 && l < 2 => self.plane_direction(rf, c, k, l),
+                    _ => self.derivative(tau, c, k, l),
+                };
+                dtau.d[k][l] = dt;
+                dscalar.d[k][l] = ds[0] * deps[0] + ds[1] * deps[1] + ds[2] * deps[2];
+            }
+        }
+        (dtau, dscalar)
     }
 
     /// (τₐ − τ_b)/(λₐ − λ_b), or its limit for equal eigenvalues.
@@ -132,9 +158,11 @@ fn plane_eigen(b: &Mat3) -> ([f64; 3], Mat3) {
     let l1 = m + r;
     // The smaller root from the determinant: no cancellation.
     let l2 = (a * d - c * c) / l1;
-    // The eigenvector of l1 from the better-conditioned row.
-    let (x, y) = if a >= d { (l1 - d, c) } else { (c, l1 - a) };
-    let n = x.hypot(y);
+    // The eigenvector of l1 from the better-conditioned row, l1 − d = (a − d)/2 + r ≥ r (or
+    // l1 − a) formed without cancellation; hypot only where the squares could under- or overflow.
+    let (x, y) = if a >= d { (0.5 * (a - d) + r, c) } else { (c, 0.5 * (d - a) + r) };
+    let n2 = x * x + y * y;
+    let n = if n2 > 1e-300 && n2 < 1e300 { n2.sqrt() } else { x.hypot(y) };
     let (x, y) = (x / n, y / n);
     ([l1, l2, b[(2, 2)]], Mat3::new(x, -y, 0.0, y, x, 0.0, 0.0, 0.0, 1.0))
 }

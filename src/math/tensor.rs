@@ -55,10 +55,33 @@ pub fn embed<const D: usize>(f: &[[f64; D]; D]) -> Mat3 {
     m
 }
 
-/// Push a symmetric tensor forward: f a fᵀ.
+/// Push a symmetric tensor forward: f a fᵀ. When neither has out-of-plane shear (plane strain)
+/// only the in-plane block and the 33 entry are formed; the other products are exact zeros, so
+/// the result is the full product's.
 #[inline]
 pub fn push(f: &Mat3, a: &Mat3) -> Mat3 {
-    f * a * f.transpose()
+    // One test for the four entries (a NaN among them takes the full product).
+    let plane = |m: &Mat3| m[(0, 2)].abs() + m[(1, 2)].abs() + m[(2, 0)].abs() + m[(2, 1)].abs() == 0.0;
+    if !(plane(f) && plane(a)) {
+        return f * a * f.transpose();
+    }
+    // m = f a (in-plane block), then m fᵀ, summed in the order of the full product.
+    let (f00, f01, f10, f11) = (f[(0, 0)], f[(0, 1)], f[(1, 0)], f[(1, 1)]);
+    let (a00, a01, a10, a11) = (a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]);
+    let (m00, m01) = (f00 * a00 + f01 * a10, f00 * a01 + f01 * a11);
+    let (m10, m11) = (f10 * a00 + f11 * a10, f10 * a01 + f11 * a11);
+    let f22 = f[(2, 2)];
+    Mat3::new(
+        m00 * f00 + m01 * f01,
+        m00 * f10 + m01 * f11,
+        0.0,
+        m10 * f00 + m11 * f01,
+        m10 * f10 + m11 * f11,
+        0.0,
+        0.0,
+        0.0,
+        f22 * a[(2, 2)] * f22,
+    )
 }
 
 /// Symmetrise (guards stored symmetric tensors against round-off drift).

@@ -30,7 +30,7 @@ pub use principal_return::{Branch, Hexagon, PrincipalReturn};
 use super::hencky::{Hencky, Spectral};
 use super::transmitted::transmitted_pressure;
 use super::{ConstitutiveLaw, History, PointTangent, Regime, Response};
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev};
+use crate::math::tensor::{Mat3, dev};
 
 const SQRT2_3: f64 = 0.816_496_580_927_726;
 
@@ -66,6 +66,7 @@ impl MohrCoulomb {
         }
     }
 
+    #[inline]
     fn evaluate(&self, be_trial: &Mat3, pressure: Option<f64>) -> Update {
         let spectral = Spectral::of(be_trial);
         let k = self.elastic.bulk;
@@ -74,8 +75,13 @@ impl MohrCoulomb {
         let cut = self.hexagon.apex();
         let transmitted = pressure.map(|p| transmitted_pressure(cut, k, theta_tr, p, 0.0));
         let mean = transmitted.map_or(k * theta_tr, |t| t.0);
+        // Descending, stable: a bubble pass of three compare-swaps (what a stable sort gives).
         let mut order = [0, 1, 2];
-        order.sort_by(|&a, &b| s_tr[b].total_cmp(&s_tr[a]));
+        for j in [0, 1, 0] {
+            if s_tr[order[j + 1]].total_cmp(&s_tr[order[j]]).is_gt() {
+                order.swap(j, j + 1);
+            }
+        }
         let sigma_tr: [f64; 3] = order.map(|a| mean + s_tr[a]);
         let ret = self.hexagon.return_map(&sigma_tr, &self.elastic.principal_stiffness(transmitted.is_some()));
         let apex = ret.branch == Branch::Apex;
@@ -96,6 +102,7 @@ impl MohrCoulomb {
         Update { spectral, order, transmitted, ret, tau, dgamma, pi_law, capped }
     }
 
+    #[inline]
     fn response(&self, u: &Update) -> Response {
         let regime = match (u.ret.branch, u.capped) {
             (Branch::Apex, _) | (_, true) => Regime::Apex,
@@ -107,6 +114,7 @@ impl MohrCoulomb {
     }
 
     /// Principal derivatives of an update: (∂τₐ/∂ε_b, ∂π_law/∂ε_b, ∂τₐ/∂π_h, ∂π_law/∂π_h).
+    #[inline]
     fn principal_tangent(&self, u: &Update) -> ([[f64; 3]; 3], [f64; 3], [f64; 3], f64) {
         let (k, g2) = (self.elastic.bulk, 2.0 * self.elastic.shear);
         let kron = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
@@ -127,8 +135,11 @@ impl MohrCoulomb {
             ddgamma = std::array::from_fn(|b| 0.5 * (kron(o[0], b) - kron(o[2], b)));
         } else {
             let p = &u.ret.p;
-            let ps: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|b| (0..3).map(|m| p[r][m] * s[m][b]).sum()));
-            ddgamma = std::array::from_fn(|b| (0..3).map(|m| u.ret.ddgamma[m] * s[m][b]).sum());
+            // An elastic return has P = I and no multiplier.
+            let elastic = u.ret.branch == Branch::Elastic;
+            let ps: [[f64; 3]; 3] =
+                if elastic { s } else { std::array::from_fn(|r| std::array::from_fn(|b| (0..3).map(|m| p[r][m] * s[m][b]).sum())) };
+            ddgamma = if elastic { [0.0; 3] } else { std::array::from_fn(|b| (0..3).map(|m| u.ret.ddgamma[m] * s[m][b]).sum()) };
             if mixed {
                 let p1: [f64; 3] = std::array::from_fn(|r| p[r].iter().sum::<f64>() * dpt_dp);
                 let p1_mean = p1.iter().sum::<f64>() / 3.0;
@@ -164,6 +175,7 @@ impl ConstitutiveLaw for MohrCoulomb {
         self.response(&self.evaluate(be_trial, pressure))
     }
 
+    #[inline]
     fn update_with_tangent<const D: usize>(
         &self,
         be_trial: &Mat3,
@@ -173,15 +185,7 @@ impl ConstitutiveLaw for MohrCoulomb {
     ) -> (Response, PointTangent<D>) {
         let u = self.evaluate(be_trial, pressure);
         let (c, dpi, dtau_dp, dpi_law_dp) = self.principal_tangent(&u);
-        let mut dtau = Tangent::zeros();
-        let mut dpi_law = ScalarTangent::zeros();
-        for k in 0..D {
-            for l in 0..D {
-                let (dt, deps) = u.spectral.derivative(&u.tau, &c, k, l);
-                dtau.d[k][l] = dt;
-                dpi_law.d[k][l] = (0..3).map(|b| dpi[b] * deps[b]).sum();
-            }
-        }
+        let (dtau, dpi_law) = u.spectral.tangent::<D>(&u.tau, &c, &dpi);
         let dtau_dp = if pressure.is_some() { u.spectral.assemble(dtau_dp) } else { Mat3::zeros() };
         let dpi_law_dp = if pressure.is_some() { dpi_law_dp } else { 0.0 };
         (self.response(&u), PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp })

@@ -97,73 +97,69 @@ impl Hexagon {
 
     /// Return the sorted trial stresses σ_tr with the principal elasticity `d`.
     pub fn return_map(&self, sigma_tr: &Vec3, d: &M3) -> PrincipalReturn {
-        let elastic = PrincipalReturn { branch: Branch::Elastic, sigma: *sigma_tr, dgamma: 0.0, p: identity(), ddgamma: [0.0; 3] };
-        let f_tr = self.value(sigma_tr);
-        let scale = sigma_tr.iter().map(|s| s.abs()).fold(self.cohesion, f64::max);
-        if f_tr <= 0.0 {
-            return elastic;
+        let elastic = || PrincipalReturn { branch: Branch::Elastic, sigma: *sigma_tr, dgamma: 0.0, p: identity(), ddgamma: [0.0; 3] };
+        if self.value(sigma_tr) <= 0.0 {
+            return elastic();
         }
+        let scale = sigma_tr.iter().map(|s| s.abs()).fold(self.cohesion, f64::max);
         let tol = 1e-12 * scale;
         let apex = self.apex();
         let below_apex = |s: &Vec3| (s[0] + s[1] + s[2]) / 3.0 <= apex + tol;
-        let face = self.solve(sigma_tr, d, &[(0, 2)]);
+        let face = self.solve(sigma_tr, d, [(0, 2)]);
         if let Some(r) = &face
             && r.sigma[0] + tol >= r.sigma[1]
             && r.sigma[1] + tol >= r.sigma[2]
             && below_apex(&r.sigma)
         {
-            return PrincipalReturn { branch: Branch::Face, ..*r };
+            return *r;
         }
         let second = match &face {
             Some(r) if r.sigma[1] > r.sigma[0] => (1, 2),
             _ => (0, 1),
         };
-        if let Some(r) = self.solve(sigma_tr, d, &[(0, 2), second]) {
+        if let Some(r) = self.solve(sigma_tr, d, [(0, 2), second]) {
             let ordered = r.sigma[0] + tol >= r.sigma[1] && r.sigma[1] + tol >= r.sigma[2];
             if ordered && below_apex(&r.sigma) {
                 return PrincipalReturn { branch: Branch::Edge, ..r };
             }
         }
-        PrincipalReturn { branch: Branch::Apex, ..elastic }
+        PrincipalReturn { branch: Branch::Apex, ..elastic() }
     }
 
-    /// The return onto the given active planes (one or two), None when a multiplier is negative
-    /// or the system is singular.
-    fn solve(&self, sigma_tr: &Vec3, d: &M3, planes: &[(usize, usize)]) -> Option<PrincipalReturn> {
+    /// The return onto the M active planes (one or two), None when a multiplier is negative or
+    /// the system is singular.
+    fn solve<const M: usize>(&self, sigma_tr: &Vec3, d: &M3, planes: [(usize, usize); M]) -> Option<PrincipalReturn> {
         let c_cos = 2.0 * self.cohesion * (1.0 - self.sin_phi * self.sin_phi).sqrt();
-        let m = planes.len();
-        let mut nf = [[0.0; 3]; 2];
-        let mut dng = [[0.0; 3]; 2];
-        for (k, &(i, j)) in planes.iter().enumerate() {
-            nf[k] = Self::normal(self.sin_phi, i, j);
-            dng[k] = mul(d, &Self::normal(self.sin_psi, i, j));
-        }
+        let nf: [Vec3; M] = planes.map(|(i, j)| Self::normal(self.sin_phi, i, j));
+        let dng: [Vec3; M] = planes.map(|(i, j)| mul(d, &Self::normal(self.sin_psi, i, j)));
         let a = |k: usize, l: usize| dot(&nf[k], &dng[l]);
         // A⁻¹ (1×1 or 2×2).
-        let inv = if m == 1 {
+        let inv: [[f64; M]; M] = if M == 1 {
             if a(0, 0) <= 0.0 {
                 return None;
             }
-            [[1.0 / a(0, 0), 0.0], [0.0, 0.0]]
+            [[1.0 / a(0, 0); M]; M]
         } else {
             let det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
             if det.abs() <= 1e-14 * (a(0, 0) * a(1, 1)).abs() {
                 return None;
             }
-            [[a(1, 1) / det, -a(0, 1) / det], [-a(1, 0) / det, a(0, 0) / det]]
+            // The cofactors: A⁻¹_kl = (−1)^(k+l) A_(1−l)(1−k) / det.
+            std::array::from_fn(|k| std::array::from_fn(|l| if k == l { a(1 - k, 1 - k) } else { -a(k, l) } / det))
         };
-        let phi: [f64; 2] = std::array::from_fn(|k| if k < m { dot(&nf[k], sigma_tr) - c_cos } else { 0.0 });
-        let dg: [f64; 2] = std::array::from_fn(|k| inv[k][0] * phi[0] + inv[k][1] * phi[1]);
+        let phi: [f64; M] = std::array::from_fn(|k| dot(&nf[k], sigma_tr) - c_cos);
+        let dg: [f64; M] = std::array::from_fn(|k| (0..M).map(|l| inv[k][l] * phi[l]).sum());
         // A multiplier negative beyond round-off: the state does not belong to these planes.
-        if dg.iter().any(|&g| g < -1e-12 * (dg[0].abs() + dg[1].abs())) {
+        let size: f64 = dg.iter().map(|g| g.abs()).sum();
+        if dg.iter().any(|&g| g < -1e-12 * size) {
             return None;
         }
-        let sigma: Vec3 = std::array::from_fn(|i| sigma_tr[i] - dg[0] * dng[0][i] - dg[1] * dng[1][i]);
-        // B = A⁻¹ N_fᵀ (m × 3): dΔγ_k/dσ_tr.
-        let b: [Vec3; 2] = std::array::from_fn(|k| std::array::from_fn(|j| inv[k][0] * nf[0][j] + inv[k][1] * nf[1][j]));
+        let sigma: Vec3 = std::array::from_fn(|i| (0..M).fold(sigma_tr[i], |s, k| s - dg[k] * dng[k][i]));
+        // B = A⁻¹ N_fᵀ (M × 3): dΔγ_k/dσ_tr.
+        let b: [Vec3; M] = std::array::from_fn(|k| std::array::from_fn(|j| (0..M).map(|l| inv[k][l] * nf[l][j]).sum()));
         let p: M3 =
-            std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 } - dng[0][i] * b[0][j] - dng[1][i] * b[1][j]));
-        let ddgamma: Vec3 = std::array::from_fn(|j| b[0][j] + b[1][j]);
-        Some(PrincipalReturn { branch: Branch::Face, sigma, dgamma: dg[0] + dg[1], p, ddgamma })
+            std::array::from_fn(|i| std::array::from_fn(|j| (0..M).fold(if i == j { 1.0 } else { 0.0 }, |s, k| s - dng[k][i] * b[k][j])));
+        let ddgamma: Vec3 = std::array::from_fn(|j| (0..M).map(|k| b[k][j]).sum());
+        Some(PrincipalReturn { branch: Branch::Face, sigma, dgamma: dg.iter().sum(), p, ddgamma })
     }
 }
