@@ -233,7 +233,11 @@ pub fn law_timings() -> Vec<(&'static str, &'static str, f64, f64)> {
         .into_iter()
         .map(|(law, state, l, be, p)| {
             let plain = time(&|| l.update(black_box(&be), &hist, p, 1.0).tau[(0, 1)]);
-            let with = time(&|| l.update_with_tangent::<2>(black_box(&be), &hist, p, 1.0).1.dtau.d[0][1][(0, 1)]);
+            let with = time(&|| {
+                let mut t = crate::material::PointTangent::<2>::zeros();
+                l.update_with_tangent::<2>(black_box(&be), &hist, p, 1.0, &mut t);
+                t.dtau.d[0][1][(0, 1)]
+            });
             (law, state, plain, with)
         })
         .collect()

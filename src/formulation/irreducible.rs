@@ -17,7 +17,7 @@
 //! one per point (a twelve-point triangle: twelve times fewer of both).
 
 use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, kinematics};
-use crate::material::{ConstitutiveLaw, History, Law};
+use crate::material::{ConstitutiveLaw, History, Law, PointTangent};
 use crate::math::tensor::{Mat3, Tangent, push};
 
 /// Add the residual (and tangent, if `tangent`) of one point; returns its trial state.
@@ -26,7 +26,8 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
     let kin = kinematics(p)?;
     let be_tr = push(&kin.f, &p.history.be);
     let r = if tangent {
-        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, None, p.dt);
+        let mut t = PointTangent::zeros();
+        let r = p.law.update_with_tangent::<D>(&be_tr, p.history, None, p.dt, &mut t);
         add_displacement_block(local, D, p.nn, p.volume0, &kin, &r.tau, &t.dtau);
         r
     } else {
@@ -50,10 +51,11 @@ pub fn add_points_affine<'a, const D: usize>(
     let kin = kinematics(first)?;
     let mut tau_v = Mat3::zeros();
     let mut dtau_v = Tangent::<D>::zeros();
+    let mut t = PointTangent::zeros();
     for ((history, v0, law), out) in points.zip(trial) {
         let be_tr = push(&kin.f, &history.be);
         let r = if tangent {
-            let (r, t) = law.update_with_tangent::<D>(&be_tr, history, None, first.dt);
+            let r = law.update_with_tangent::<D>(&be_tr, history, None, first.dt, &mut t);
             dtau_v.add_scaled(&t.dtau, v0);
             r
         } else {

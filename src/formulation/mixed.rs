@@ -59,7 +59,7 @@
 
 use super::{Inverted, Local, PointInput, TrialPoint, add_displacement_block, add_internal_force, contract, kinematics};
 use crate::grid::MAX_NODES;
-use crate::material::{ConstitutiveLaw, History, Law};
+use crate::material::{ConstitutiveLaw, History, Law, PointTangent};
 use crate::math::tensor::{Mat3, ScalarTangent, Tangent, push};
 
 /// Add the residual (and tangent) of one point; returns its trial state.
@@ -75,7 +75,8 @@ pub fn add_point<const D: usize>(p: &PointInput<'_, D>, tangent: bool, local: &m
     let v0 = p.volume0;
     let nd = local.ndof;
     let r = if tangent {
-        let (r, t) = p.law.update_with_tangent::<D>(&be_tr, p.history, Some(pi_h), p.dt);
+        let mut t = PointTangent::zeros();
+        let r = p.law.update_with_tangent::<D>(&be_tr, p.history, Some(pi_h), p.dt, &mut t);
         add_displacement_block(local, ndn, nn, v0, &kin, &r.tau, &t.dtau);
         for a in 0..nn {
             let col_a = contract(&t.dtau_dp, &kin.grad[a]);
@@ -193,12 +194,13 @@ pub fn add_points_affine<'a, const D: usize>(
     let mut dtau_v = Tangent::<D>::zeros();
     let mut dtau_dp_n = [Mat3::zeros(); MAX_NODES];
     let mut dpi_n = [ScalarTangent::<D>::zeros(); MAX_NODES];
+    let mut t = PointTangent::zeros();
     for ((n, history, v0, law), out) in points.zip(trial) {
         let be_tr = push(&kin.f, &history.be);
         let pi_h: f64 = (0..nn).map(|a| n[a] * first.pi[a]).sum();
         let bulk = law.bulk_modulus();
         let r = if tangent {
-            let (r, t) = law.update_with_tangent::<D>(&be_tr, history, Some(pi_h), first.dt);
+            let r = law.update_with_tangent::<D>(&be_tr, history, Some(pi_h), first.dt, &mut t);
             dtau_v.add_scaled(&t.dtau, v0);
             for a in 0..nn {
                 dtau_dp_n[a] += t.dtau_dp * (v0 * n[a]);

@@ -65,6 +65,15 @@ impl Spectral {
         if v[0] == v[1] && v[1] == v[2] {
             return Mat3::identity() * v[0];
         }
+        if self.plane {
+            // R diag(v₀, v₁) Rᵀ with R the in-plane block of Q, and v₂ on e₃.
+            let q = &self.q;
+            let (r00, r01, r10, r11) = (q[(0, 0)], q[(0, 1)], q[(1, 0)], q[(1, 1)]);
+            let m00 = r00 * v[0] * r00 + r01 * v[1] * r01;
+            let m01 = r00 * v[0] * r10 + r01 * v[1] * r11;
+            let m11 = r10 * v[0] * r10 + r11 * v[1] * r11;
+            return Mat3::new(m00, m01, 0.0, m01, m11, 0.0, 0.0, 0.0, v[2]);
+        }
         self.q * Mat3::from_diagonal(&nalgebra::Vector3::from(v)) * self.q.transpose()
     }
 
@@ -120,11 +129,17 @@ impl Spectral {
 
     /// The whole spatial tangent of τ = Σ τₐ nₐ⊗nₐ over the D directions of the kinematics, and
     /// of a scalar s(ε) with ∂s/∂ε_b = `ds`: [`Self::derivative`] along every e_k ⊗ e_l, with
-    /// what the directions share (the rotation factor of a plane state) formed once.
+    /// what the directions share (the rotation factor of a plane state) formed once; written
+    /// into `dtau` and `dscalar`.
     #[inline]
-    pub fn tangent<const D: usize>(&self, tau: &[f64; 3], c: &[[f64; 3]; 3], ds: &[f64; 3]) -> (Tangent<D>, ScalarTangent<D>) {
-        let mut dtau = Tangent::zeros();
-        let mut dscalar = ScalarTangent::zeros();
+    pub fn tangent<const D: usize>(
+        &self,
+        tau: &[f64; 3],
+        c: &[[f64; 3]; 3],
+        ds: &[f64; 3],
+        dtau: &mut Tangent<D>,
+        dscalar: &mut ScalarTangent<D>,
+    ) {
         let rf = self.plane.then(|| self.rotation_factor(tau, c, 0, 1));
         for k in 0..D {
             for l in 0..D {
@@ -136,7 +151,6 @@ impl Spectral {
                 dscalar.d[k][l] = ds[0] * deps[0] + ds[1] * deps[1] + ds[2] * deps[2];
             }
         }
-        (dtau, dscalar)
     }
 
     /// (τₐ − τ_b)/(λₐ − λ_b), or its limit for equal eigenvalues.

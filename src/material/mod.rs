@@ -82,20 +82,29 @@ pub struct PointTangent<const D: usize> {
     pub dpi_law_dp: f64,
 }
 
+impl<const D: usize> PointTangent<D> {
+    pub fn zeros() -> Self {
+        Self { dtau: Tangent::zeros(), dpi_law: ScalarTangent::zeros(), dtau_dp: Mat3::zeros(), dpi_law_dp: 0.0 }
+    }
+}
+
 /// A constitutive law: stress update, consistent tangent, stored energy.
 pub trait ConstitutiveLaw {
     /// Stress update at a trial elastic left Cauchy-Green tensor.
     /// `pressure`: the Kirchhoff mean stress imposed by the mixed formulation, if any.
     fn update(&self, be_trial: &Mat3, history: &History, pressure: Option<f64>, dt: f64) -> Response;
 
-    /// Stress update and its consistent tangent along the D directions of the kinematics.
+    /// Stress update and its consistent tangent along the D directions of the kinematics,
+    /// written into `tangent` (every field: a caller reuses one across its points, and a
+    /// tangent this size is not worth moving through returns).
     fn update_with_tangent<const D: usize>(
         &self,
         be_trial: &Mat3,
         history: &History,
         pressure: Option<f64>,
         dt: f64,
-    ) -> (Response, PointTangent<D>);
+        tangent: &mut PointTangent<D>,
+    ) -> Response;
 
     /// The history after an accepted update `r` from the trial state `be_trial`.
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History;
@@ -181,8 +190,9 @@ impl ConstitutiveLaw for Law {
         history: &History,
         pressure: Option<f64>,
         dt: f64,
-    ) -> (Response, PointTangent<D>) {
-        dispatch!(self, l => l.update_with_tangent::<D>(be_trial, history, pressure, dt))
+        tangent: &mut PointTangent<D>,
+    ) -> Response {
+        dispatch!(self, l => l.update_with_tangent::<D>(be_trial, history, pressure, dt, tangent))
     }
     #[inline]
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
@@ -227,7 +237,8 @@ pub(crate) mod testing {
     /// Largest relative error between the analytic tangent and central differences of the
     /// stress update, over the in-plane directions (and the pressure, when given).
     pub fn tangent_error<const D: usize, L: ConstitutiveLaw>(law: &L, be: &Mat3, hist: &History, pressure: Option<f64>, dt: f64) -> f64 {
-        let (r0, t) = law.update_with_tangent::<D>(be, hist, pressure, dt);
+        let mut t = PointTangent::zeros();
+        let r0 = law.update_with_tangent::<D>(be, hist, pressure, dt, &mut t);
         let scale = norm(&r0.tau).max(law.shear_modulus() * 1e-3);
         let h = 1e-6;
         let mut worst: f64 = 0.0;

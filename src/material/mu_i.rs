@@ -213,11 +213,13 @@ impl ConstitutiveLaw for MuI {
         _history: &History,
         pressure: Option<f64>,
         dt: f64,
-    ) -> (Response, PointTangent<D>) {
+        out: &mut PointTangent<D>,
+    ) -> Response {
         let transmitted = pressure.map(|p| self.transmitted(be_trial, p));
         let st = self.flow(be_trial, transmitted.map(|t| t.0), dt);
         let r = self.response(&st, transmitted.map(|t| t.0));
-        (r, tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| self.linearise(&st, d, dpt)))
+        tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| self.linearise(&st, d, dpt), out);
+        r
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {

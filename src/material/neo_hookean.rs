@@ -26,7 +26,7 @@
 //! ```
 
 use super::{ConstitutiveLaw, History, PointTangent, Regime, Response};
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, dev, eye, sym as sym_part, volumetric_split};
+use crate::math::tensor::{Mat3, ScalarTangent, dev, eye, sym as sym_part, volumetric_split};
 
 /// Neo-Hookean elastic law (bulk modulus K, shear modulus G, both in Pa).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -162,20 +162,21 @@ impl ConstitutiveLaw for NeoHookean {
         history: &History,
         pressure: Option<f64>,
         _dt: f64,
-    ) -> (Response, PointTangent<D>) {
+        out: &mut PointTangent<D>,
+    ) -> Response {
         let r = self.update(be_trial, history, pressure, _dt);
         let t = self.trial(be_trial);
         let vol = if pressure.is_some() { 0.0 } else { self.bulk };
-        let mut dtau = Tangent::zeros();
         for k in 0..D {
             for l in 0..D {
                 let d = self.trial_derivative_basis(&t, k, l);
-                dtau.d[k][l] = d.ds + eye() * (vol * d.dtheta);
+                out.dtau.d[k][l] = d.ds + eye() * (vol * d.dtheta);
             }
         }
-        let dpi_law = ScalarTangent::from_directions(|l| self.bulk * l.trace());
-        let dtau_dp = if pressure.is_some() { eye() } else { Mat3::zeros() };
-        (r, PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp: 0.0 })
+        out.dpi_law = ScalarTangent::from_directions(|l| self.bulk * l.trace());
+        out.dtau_dp = if pressure.is_some() { eye() } else { Mat3::zeros() };
+        out.dpi_law_dp = 0.0;
+        r
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, _r: &Response) -> History {

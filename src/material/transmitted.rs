@@ -36,7 +36,7 @@
 
 use super::PointTangent;
 use super::neo_hookean::{ElasticTrial, ElasticTrialDerivative, NeoHookean};
-use crate::math::tensor::{Mat3, ScalarTangent, Tangent, eye};
+use crate::math::tensor::{Mat3, eye};
 
 /// (π_t, ∂π_t/∂θ_tr, ∂π_t/∂π_h), with the cut smoothed over `smoothing` Pa (0: the kink).
 pub fn transmitted_pressure(cut: f64, bulk: f64, theta_trial: f64, pi_h: f64, smoothing: f64) -> (f64, f64, f64) {
@@ -62,16 +62,16 @@ pub fn transmitted_pressure(cut: f64, bulk: f64, theta_trial: f64, pi_h: f64, sm
 /// The consistent tangent of a law whose deviator returns from the Neo-Hookean trial and whose
 /// mean stress is its own (irreducible) or the transmitted pressure π_t (mixed: `transmitted` =
 /// (π_t, ∂π_t/∂θ_tr, ∂π_t/∂π_h)). `linearise(δtrial, δπ_t)` is the law's (δs, δπ_law) along one
-/// direction; the mixed form's ∂/∂π_h is the same with no trial change.
+/// direction; the mixed form's ∂/∂π_h is the same with no trial change. Written into `out`.
 pub fn tangent<const D: usize>(
     elastic: &NeoHookean,
     trial: &ElasticTrial,
     transmitted: Option<(f64, f64, f64)>,
     linearise: impl Fn(&ElasticTrialDerivative, f64) -> (Mat3, f64),
-) -> PointTangent<D> {
+    out: &mut PointTangent<D>,
+) {
     let (dpt_dtheta, dpt_dp) = transmitted.map(|t| (t.1, t.2)).unwrap_or((0.0, 0.0));
-    let mut dtau = Tangent::zeros();
-    let mut dpi_law = ScalarTangent::zeros();
+    let PointTangent { dtau, dpi_law, .. } = out;
     for k in 0..D {
         for l in 0..D {
             let d = elastic.trial_derivative_basis(trial, k, l);
@@ -82,7 +82,7 @@ pub fn tangent<const D: usize>(
             dpi_law.d[k][l] = dpi;
         }
     }
-    let (dtau_dp, dpi_law_dp) = match transmitted {
+    (out.dtau_dp, out.dpi_law_dp) = match transmitted {
         Some(_) => {
             let none = ElasticTrialDerivative { dtheta: 0.0, ds: Mat3::zeros(), dmu_bar: 0.0 };
             let (ds, dpi) = linearise(&none, dpt_dp);
@@ -90,7 +90,6 @@ pub fn tangent<const D: usize>(
         }
         None => (Mat3::zeros(), 0.0),
     };
-    PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp }
 }
 
 #[cfg(test)]

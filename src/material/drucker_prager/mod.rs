@@ -100,7 +100,8 @@ impl ConstitutiveLaw for DruckerPrager {
         history: &History,
         pressure: Option<f64>,
         _dt: f64,
-    ) -> (Response, PointTangent<D>) {
+        out: &mut PointTangent<D>,
+    ) -> Response {
         let cone = self.cone();
         let transmitted = pressure.map(|p| self.transmitted(be_trial, history, p));
         let st = cone.return_map(be_trial, history.eps_p, transmitted.map(|t| t.0));
@@ -108,7 +109,8 @@ impl ConstitutiveLaw for DruckerPrager {
         if let Some((pt, _, _)) = transmitted {
             r.tau += eye() * pt;
         }
-        (r, tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| cone.linearise(&st, d, dpt)))
+        tangent::<D>(&self.elastic, &st.trial, transmitted, |d, dpt| cone.linearise(&st, d, dpt), out);
+        r
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {

@@ -182,13 +182,14 @@ impl ConstitutiveLaw for MohrCoulomb {
         _history: &History,
         pressure: Option<f64>,
         _dt: f64,
-    ) -> (Response, PointTangent<D>) {
+        out: &mut PointTangent<D>,
+    ) -> Response {
         let u = self.evaluate(be_trial, pressure);
         let (c, dpi, dtau_dp, dpi_law_dp) = self.principal_tangent(&u);
-        let (dtau, dpi_law) = u.spectral.tangent::<D>(&u.tau, &c, &dpi);
-        let dtau_dp = if pressure.is_some() { u.spectral.assemble(dtau_dp) } else { Mat3::zeros() };
-        let dpi_law_dp = if pressure.is_some() { dpi_law_dp } else { 0.0 };
-        (self.response(&u), PointTangent { dtau, dpi_law, dtau_dp, dpi_law_dp })
+        u.spectral.tangent::<D>(&u.tau, &c, &dpi, &mut out.dtau, &mut out.dpi_law);
+        out.dtau_dp = if pressure.is_some() { u.spectral.assemble(dtau_dp) } else { Mat3::zeros() };
+        out.dpi_law_dp = if pressure.is_some() { dpi_law_dp } else { 0.0 };
+        self.response(&u)
     }
 
     fn commit(&self, be_trial: &Mat3, history: &History, r: &Response) -> History {
