@@ -13,11 +13,13 @@
 //! (2.4 MB → 1.0 MB for the quick column's 7,200 points, in about 0.05 s). The payload: dimension D, case fingerprint, the simulation state, the progress, the
 //! particles (D-vectors as D f64, 3×3 tensors as 9 f64), their affine fields (a count, 0 or
 //! one per point, then 2 D² f64 each), the output index as JSON, the count of steps the error
-//! control rejected (u64); every
+//! control rejected (u64), the points' ids (u32 each: the points are stored in the grid's
+//! element order, see [`crate::step::locate`]); every
 //! variable-length part is length-prefixed. A flipped byte fails the checksum; a time or Δt that
 //! is not finite, a material or body index out of range fail the checks of the reader
-//! ([`read`]) and of the run ([`Checkpoint::check`]). Version 6 checkpoints (no count of rejected
-//! steps), 5 (no affine fields either) and 4 (the same, uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
+//! ([`read`]) and of the run ([`Checkpoint::check`]; the ids must be a permutation). Version 7
+//! checkpoints (no ids: the points in the order they were made), 6 (no count of rejected steps
+//! either), 5 (no affine fields either) and 4 (the same, uncompressed) are read; versions 1–3 held too little to resume exactly and are refused with a
 //! message saying so.
 
 use super::atomic::write_atomic;
@@ -28,8 +30,10 @@ use crate::simulation::{RunStats, SimulationState};
 use crate::step::{PhaseTimes, StepperState};
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"TALUSCK7";
-/// The previous layout: no count of rejected steps at the end.
+const MAGIC: &[u8; 8] = b"TALUSCK8";
+/// The previous layout: no point ids at the end (the points kept the order they were made in).
+const MAGIC_V7: &[u8; 8] = b"TALUSCK7";
+/// The one before: no count of rejected steps at the end either.
 const MAGIC_V6: &[u8; 8] = b"TALUSCK6";
 /// The one before: no affine fields either.
 const MAGIC_V5: &[u8; 8] = b"TALUSCK5";
@@ -76,6 +80,13 @@ impl<const D: usize> Checkpoint<D> {
         }
         if let Some(i) = p.body.iter().position(|&b| b as usize >= bodies) {
             return Err(format!("point {i} has body index {} but the case has {bodies} bodies", p.body[i]));
+        }
+        let mut seen = vec![false; p.len()];
+        for (i, &id) in p.id.iter().enumerate() {
+            match seen.get_mut(id as usize) {
+                Some(s) if !*s => *s = true,
+                _ => return Err(format!("point {i} has the id {id}, which is not one of 0..{} or repeats", p.len())),
+            }
         }
         Ok(())
     }
@@ -283,6 +294,8 @@ fn read_particles<const D: usize>(r: &mut R, with_affine: bool) -> Result<Partic
             p.affine.push(c);
         }
     }
+    // Before version 8 the points kept the order they were made in.
+    p.id = (0..n as u32).collect();
     Ok(p)
 }
 
@@ -303,6 +316,7 @@ pub fn write<const D: usize>(
     write_particles(&mut w, particles);
     w.bytes(output_state.as_bytes());
     w.u(sim.stats.rejected_steps);
+    w.bytes(&particles.id.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<_>>());
     let stored = {
         use std::io::Write;
         let mut e = flate2::write::ZlibEncoder::new(Vec::with_capacity(w.0.len() / 2), flate2::Compression::new(1));
@@ -327,7 +341,7 @@ pub fn read<const D: usize>(path: &Path) -> Result<Checkpoint<D>, String> {
 fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
     let mut r = R(bytes, 0);
     let magic = r.take(8).map_err(|_| "not a talus checkpoint (too short)")?;
-    if magic != MAGIC && magic != MAGIC_V6 && magic != MAGIC_V5 && magic != MAGIC_V4 {
+    if ![MAGIC, MAGIC_V7, MAGIC_V6, MAGIC_V5, MAGIC_V4].iter().any(|m| magic == &m[..]) {
         return Err(if magic.starts_with(b"TALUSCK") {
             "a checkpoint of an earlier talus version, which did not keep the whole state of the run; \
              it cannot resume exactly: rerun without --resume"
@@ -336,7 +350,8 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
             "not a talus checkpoint".into()
         });
     }
-    let (compressed, with_affine, with_rejected) = (magic != MAGIC_V4, magic == MAGIC || magic == MAGIC_V6, magic == MAGIC);
+    let (compressed, with_affine) = (magic != MAGIC_V4, magic == MAGIC || magic == MAGIC_V7 || magic == MAGIC_V6);
+    let (with_rejected, with_ids) = (magic == MAGIC || magic == MAGIC_V7, magic == MAGIC);
     let len = r.u()? as usize;
     let crc = r.u()?;
     let payload_len = if compressed { r.u()? as usize } else { len };
@@ -377,10 +392,17 @@ fn parse<const D: usize>(bytes: &[u8]) -> Result<Checkpoint<D>, String> {
         return Err(format!("holds the time step {}", sim.dt));
     }
     let progress = read_progress(&mut r)?;
-    let particles = read_particles(&mut r, with_affine)?;
+    let mut particles = read_particles(&mut r, with_affine)?;
     let output_state = String::from_utf8(r.bytes()?.to_vec()).map_err(|_| "has an output index that is not UTF-8")?;
     if with_rejected {
         sim.stats.rejected_steps = r.u()?;
+    }
+    if with_ids {
+        let ids = r.bytes()?;
+        if ids.len() != 4 * particles.len() {
+            return Err(format!("holds {} bytes of point ids for {} points", ids.len(), particles.len()));
+        }
+        particles.id = ids.chunks_exact(4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
     }
     if r.1 != payload.len() {
         return Err(format!("has {} bytes after its end", payload.len() - r.1));
@@ -439,8 +461,23 @@ mod tests {
     }
 
     #[test]
-    fn version_6_5_and_4_checkpoints_still_resume() {
-        // Version 6: the payload without the trailing count of rejected steps (8 bytes).
+    fn reordered_points_keep_their_ids_and_bad_ids_are_refused() {
+        let mut ck = sample();
+        ck.particles.permute(&[1, 0]);
+        assert_eq!(ck.particles.id, [1, 0]);
+        let back = parse::<3>(&bytes(&ck)).unwrap();
+        assert_eq!(back, ck);
+        assert!(back.check(2, 1).is_ok());
+        let mut ck = sample();
+        ck.particles.id = vec![1, 1];
+        assert!(parse::<3>(&bytes(&ck)).unwrap().check(2, 1).unwrap_err().contains("id 1"));
+    }
+
+    #[test]
+    fn version_7_6_5_and_4_checkpoints_still_resume() {
+        // Version 7: the payload without the trailing ids (8 bytes of length and 4 per point;
+        // the sample's points are in the order they were made, whose ids an old checkpoint
+        // implies). Version 6: without the count of rejected steps (8 bytes) as well.
         // Version 5: without the affine fields' count as well (the 8 bytes before the output
         // index, which is "{}": 8 + 2 bytes). Version 4: that payload stored uncompressed,
         // without the payload-length field.
@@ -457,9 +494,11 @@ mod tests {
             file.extend_from_slice(&stored);
             file
         };
-        let v7 = bytes(&sample());
+        let v8 = bytes(&sample());
         let mut payload = Vec::new();
-        flate2::read::ZlibDecoder::new(&v7[32..]).read_to_end(&mut payload).unwrap();
+        flate2::read::ZlibDecoder::new(&v8[32..]).read_to_end(&mut payload).unwrap();
+        payload.truncate(payload.len() - 8 - 4 * sample().particles.len());
+        assert_eq!(parse::<3>(&compress(&payload, MAGIC_V7)).unwrap(), sample());
         payload.truncate(payload.len() - 8);
         assert_eq!(parse::<3>(&compress(&payload, MAGIC_V6)).unwrap(), sample());
         let n = payload.len();

@@ -11,7 +11,7 @@
 //! Particle fields ([`ParticleField`]): displacement, velocity, acceleration (vectors), Cauchy
 //! stress (tensor), pressure p = −tr σ / 3 (Pa, compression positive), von Mises stress
 //! √(3/2)‖dev σ‖, accumulated plastic strain, J = det F, mass, volume, regime (0 elastic,
-//! 1 plastic, 2 apex, 3 Mohr-Coulomb edge), material and body ids. Grid fields ([`GridField`]): nodal mass, velocity,
+//! 1 plastic, 2 apex, 3 Mohr-Coulomb edge), material and body ids, the point's own id. Grid fields ([`GridField`]): nodal mass, velocity,
 //! active flag and (mixed formulation) the nodal pressure p = −π/J̄ ≈ −π (compression positive).
 
 use super::atomic::write_atomic;
@@ -53,10 +53,13 @@ pub enum ParticleField {
     Regime,
     Material,
     Body,
+    /// The point's identity (its index when made): the points are stored in the grid's
+    /// element order, which changes between snapshots.
+    Id,
 }
 
 impl ParticleField {
-    pub const ALL: [ParticleField; 13] = [
+    pub const ALL: [ParticleField; 14] = [
         Self::Displacement,
         Self::Velocity,
         Self::Acceleration,
@@ -70,6 +73,7 @@ impl ParticleField {
         Self::Regime,
         Self::Material,
         Self::Body,
+        Self::Id,
     ];
 }
 
@@ -177,6 +181,7 @@ pub fn write_particles<const D: usize>(path: &Path, p: &Particles<D>, time: f64,
             ParticleField::Regime => Attribute::scalars("regime", 1).with_data(p.regime.clone()),
             ParticleField::Material => Attribute::scalars("material", 1).with_data(ids(&p.material)),
             ParticleField::Body => Attribute::scalars("body", 1).with_data(ids(&p.body)),
+            ParticleField::Id => Attribute::scalars("id", 1).with_data(p.id.clone()),
         })
         .collect();
     let piece = UnstructuredGridPiece { points: fl(vec3(&p.x)), cells, data: Attributes { point, cell: vec![] } };

@@ -33,6 +33,9 @@ pub struct Particles<const D: usize> {
     pub regime: Vec<u8>,
     pub material: Vec<u16>,
     pub body: Vec<u16>,
+    /// Each point's identity, its index when it was made: the points are stored in the order
+    /// of the grid's elements ([`Self::permute`]), which changes as they move.
+    pub id: Vec<u32>,
     /// The affine parts of the points' velocity and acceleration: one per point under the
     /// affine transfer, empty otherwise.
     pub affine: Vec<Affine<D>>,
@@ -68,6 +71,7 @@ impl<const D: usize> Default for Particles<D> {
             regime: Vec::new(),
             material: Vec::new(),
             body: Vec::new(),
+            id: Vec::new(),
             affine: Vec::new(),
         }
     }
@@ -97,6 +101,7 @@ impl<const D: usize> Particles<D> {
         self.regime.push(0);
         self.material.push(material);
         self.body.push(body);
+        self.id.push(self.id.len() as u32);
     }
 
     /// Current volume V = det F V₀.
@@ -107,6 +112,48 @@ impl<const D: usize> Particles<D> {
 
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
+    }
+
+    /// The index of every point by its id (the inverse of [`Self::id`]).
+    pub fn index_by_id(&self) -> Vec<u32> {
+        let mut index = vec![0u32; self.len()];
+        for (p, &i) in self.id.iter().enumerate() {
+            index[i as usize] = p as u32;
+        }
+        index
+    }
+
+    /// Store the points in the order they were made (point k is the one with id k), as a
+    /// comparison with their initial state needs.
+    pub fn restore_made_order(&mut self) {
+        let index = self.index_by_id();
+        self.permute(&index);
+    }
+
+    /// Reorder the points: point k becomes the old point `order[k]` (a permutation).
+    pub fn permute(&mut self, order: &[u32]) {
+        fn take<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            if !v.is_empty() {
+                *v = order.iter().map(|&p| v[p as usize]).collect();
+            }
+        }
+        debug_assert_eq!(order.len(), self.len());
+        let Self { x, u, v, a, mass, volume0, f, history, stress, mean_stress, regime, material, body, id, affine } = self;
+        take(x, order);
+        take(u, order);
+        take(v, order);
+        take(a, order);
+        take(mass, order);
+        take(volume0, order);
+        take(f, order);
+        take(history, order);
+        take(stress, order);
+        take(mean_stress, order);
+        take(regime, order);
+        take(material, order);
+        take(body, order);
+        take(id, order);
+        take(affine, order);
     }
 }
 
