@@ -32,7 +32,9 @@ fn bar(control: StepControl, samples: &[f64]) -> (Vec<f64>, u64, u64, u64) {
     let mut u = Vec::new();
     for &t in samples {
         sim.advance_to(t, &mut ()).unwrap();
-        u.push(tip.iter().map(|&i| sim.particles.u[i][0]).sum::<f64>() / tip.len() as f64);
+        // The points are kept in element order: follow the tip's by their ids.
+        let index = sim.particles.index_by_id();
+        u.push(tip.iter().map(|&i| sim.particles.u[index[i] as usize][0]).sum::<f64>() / tip.len() as f64);
     }
     (u, sim.steps, sim.stats.rejected_steps, sim.stats.newton_iterations)
 }

@@ -55,7 +55,9 @@ fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
             // relative (from 2.522002680966496), when a linear triangle's points began to share
             // one kinematics and to sum their stresses before the element block
             // (formulation::irreducible::add_points_affine): the same sums in another order.
-            let before = 2.5220026809227356;
+            // And once more, by 1.4e-11 (from 2.5220026809227356), when the points began to be
+            // stored in the grid's element order (step::locate): P2G's sums in another order.
+            let before = 2.5220026809582774;
             let got = col.runout_right.unwrap();
             assert!((got - before).abs() < 1e-12 * before, "{got:.17e} vs {before:.17e} pinned");
         }

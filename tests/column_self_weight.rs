@@ -54,6 +54,8 @@ fn settle_with<const D: usize>(
     for k in 0..steps {
         stepper.step(&model, &mut p, k as f64 * dt, dt).expect("step");
     }
+    // The steps store the points in element order: compare each with its own start.
+    p.restore_made_order();
     let ytop = x0.iter().map(|x| x[up]).fold(0.0, f64::max);
     if std::env::var("PROBE").is_ok() {
         for (i, x) in x0.iter().enumerate() {

@@ -15,13 +15,17 @@ fn deposit_rest_study() {
         let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
         for (t0, t1) in [(0.5, 0.7), (0.7, 1.0)] {
             sim.advance_to(t0, &mut ()).unwrap();
-            let before = sim.particles.x.clone();
+            // Positions by point id (the steps may store the points in another order).
+            let before: Vec<[f64; 2]> = sim.particles.index_by_id().iter().map(|&p| sim.particles.x[p as usize]).collect();
             sim.advance_to(t1, &mut ()).unwrap();
             let p = &sim.particles;
             // A point's motion: its mean speed over the interval (positions follow the grid);
             // its carried velocity: the FLIP state v_p, which may hold sub-grid parts.
             let motion: Vec<f64> =
-                p.x.iter().zip(&before).map(|(a, b)| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() / (t1 - t0)).collect();
+                p.x.iter()
+                    .zip(&p.id)
+                    .map(|(a, &id)| ((a[0] - before[id as usize][0]).powi(2) + (a[1] - before[id as usize][1]).powi(2)).sqrt() / (t1 - t0))
+                    .collect();
             let carried: Vec<f64> = p.v.iter().map(|v| v[0].hypot(v[1])).collect();
             let count = |v: &[f64], lim: f64| v.iter().filter(|&&s| s > lim).count();
             let fastest = (0..p.len()).max_by(|&a, &b| motion[a].total_cmp(&motion[b])).unwrap();

@@ -46,6 +46,7 @@ fn translate<const D: usize>(kind: ElementKind, formulation: Formulation) {
     for _ in 0..30 {
         st.step(&model, &mut p, 0.0, dt).unwrap();
     }
+    p.restore_made_order();
     for i in 0..p.len() {
         for c in 0..D {
             assert!((p.v[i][c] - v[c]).abs() < 1e-12, "{kind:?} velocity {:?}", p.v[i]);
@@ -113,7 +114,9 @@ fn vibrate_in<const D: usize>(
     let mut crossings = Vec::new();
     for k in 1..=periods * steps_per_period {
         st.step(&model, &mut p, 0.0, dt).unwrap();
-        let u: f64 = tip.iter().map(|&i| p.u[i][0]).sum::<f64>() / tip.len() as f64;
+        // The tip's points by id (the steps may store the points in another order).
+        let index = p.index_by_id();
+        let u: f64 = tip.iter().map(|&i| p.u[index[i] as usize][0]).sum::<f64>() / tip.len() as f64;
         if k > 1 && u_prev > 0.0 && u <= 0.0 {
             // Downward zero crossing, linearly interpolated.
             crossings.push((k as f64 - 1.0 + u_prev / (u_prev - u)) * dt);
@@ -263,6 +266,7 @@ fn spin<const D: usize>(kind: ElementKind, formulation: Formulation, steps: usiz
     for _ in 0..steps {
         st.step(&model, &mut p, 0.0, dt).unwrap();
     }
+    p.restore_made_order();
     let mut err: f64 = 0.0;
     for i in 0..p.len() {
         // A quarter turn about z: (x, y) − c → (−(y − c_y), x − c_x).

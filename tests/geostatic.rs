@@ -166,6 +166,8 @@ fn a_gravity_stage_solves_the_ground_s_own_stress() {
         let y0: Vec<f64> = b.particles.x.iter().map(|x| x[1]).collect();
         let mut p = b.particles;
         let r = talus::gravity_stage::settle(&b.model, &mut p, &b.settings, steps, 5, &mut ()).unwrap();
+        // Each point against its own start (the steps may store the points in another order).
+        p.restore_made_order();
         eprintln!("stage of {steps}: {r:?}, settlement scale {scale:.3e} m");
         assert_eq!(r.steps, steps as u64);
         assert!(r.max_displacement > 0.3 * scale && r.max_displacement < 3.0 * scale, "{r:?}");

@@ -148,6 +148,7 @@ fn a_stick_body_carries_what_it_covers() {
     let mut sim = simulation::<2>(&text);
     let x0 = sim.particles.x.clone();
     sim.advance_to(0.5, &mut ()).unwrap();
+    sim.particles.restore_made_order();
     for (x, x0) in sim.particles.x.iter().zip(&x0) {
         assert!((x[0] - x0[0] - 0.05).abs() < 1e-12 && (x[1] - x0[1] - 0.025).abs() < 1e-12, "{x0:?} → {x:?}");
     }

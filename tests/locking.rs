@@ -75,6 +75,7 @@ fn free_column_on(
     let x0 = p.x.clone();
     let mut st = Stepper::new(StepSettings { stabilization, ..settings(formulation) });
     st.step(&model, &mut p, 0.0, 1.0).unwrap();
+    p.restore_made_order();
     let ytop = x0.iter().map(|x| x[1]).fold(0.0, f64::max);
     let top: Vec<usize> = (0..p.len()).filter(|&i| (x0[i][1] - ytop).abs() < 1e-9).collect();
     let u: f64 = top.iter().map(|&i| p.u[i][1]).sum::<f64>() / top.len() as f64;
@@ -378,6 +379,7 @@ fn free_block(n: usize, kind: ElementKind, nu: f64, formulation: Formulation) ->
     let x0 = p.x.clone();
     let mut st = Stepper::new(settings(formulation));
     st.step(&model, &mut p, 0.0, 1.0).unwrap();
+    p.restore_made_order();
     let ztop = x0.iter().map(|x| x[2]).fold(0.0, f64::max);
     let top: Vec<usize> = (0..p.len()).filter(|&i| (x0[i][2] - ztop).abs() < 1e-9).collect();
     let u: f64 = top.iter().map(|&i| p.u[i][2]).sum::<f64>() / top.len() as f64;

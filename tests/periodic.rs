@@ -107,6 +107,7 @@ fn round_trip<const D: usize>(kind: ElementKind, formulation: Formulation, trans
     for _ in 0..80 {
         st.step(&model, &mut p, 0.0, 0.01).unwrap();
     }
+    p.restore_made_order();
     for i in 0..p.len() {
         for c in 0..D {
             // Round-off of 80 increments of 5e-3 m and of the wraps by 0.4 m.

@@ -66,6 +66,7 @@ fn tip_with(
     for k in 0..steps {
         st.step(&model, &mut p, k as f64 * dt, dt).unwrap_or_else(|e| panic!("{gimp:?} h = {h}, step {k}: {e}"));
     }
+    p.restore_made_order();
     tips.iter().map(|&i| p.u[i][1]).sum::<f64>() / tips.len() as f64
 }
 
@@ -192,7 +193,9 @@ fn loaded_beam(h: f64, ppc: usize, ghost: f64, lam: &[f64], youngs: f64, gimp: O
     for (k, l) in lam.iter().enumerate() {
         let r = st.step(&model, &mut p, k as f64, 1.0).map_err(|e| format!("step {k} (λ = {l}): {e}"))?;
         most = most.max(r.newton.iterations);
-        tip.push(tips.iter().map(|&i| p.u[i][1]).sum::<f64>() / tips.len() as f64);
+        // The tip's points by id (the steps may store the points in another order).
+        let index = p.index_by_id();
+        tip.push(tips.iter().map(|&i| p.u[index[i] as usize][1]).sum::<f64>() / tips.len() as f64);
     }
     Ok((tip, most))
 }

@@ -19,6 +19,8 @@ fn built<const D: usize>(text: &str, path: &Path) -> talus::case::Built<D> {
 fn run<const D: usize>(b: talus::case::Built<D>, to: f64) -> Simulation<D> {
     let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
     sim.advance_to(to, &mut ()).unwrap();
+    // The points in the order they were made, as the callers compare them with their start.
+    sim.particles.restore_made_order();
     sim
 }
 

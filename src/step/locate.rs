@@ -5,6 +5,16 @@
 //! The grouping is a stable counting sort by element id: within an element the points keep their
 //! storage order. Every later loop runs over elements in increasing id and over their points in
 //! that order, so all sums are done in one fixed order whatever the thread count.
+//!
+//! **Storage order.** The assembly reads each point's history in element order and G2P reads the
+//! trial states (kept in element order) in storage order, so points whose storage is far from
+//! their element order make both jump through memory. When more than a quarter of the points
+//! that follow each other in element order do not follow each other in storage
+//! ([`Located::scattered`]), the step stores the points in element order
+//! ([`crate::particles::Particles::permute`]; each keeps its id). The test looks at the state
+//! only, so a resumed run re-sorts where the uninterrupted one did. On the imported wall column
+//! (22,800 points, one thread) sorting cut G2P by 17% and a step at Δt = 1e-5 s by 8%
+//! (`scripts/kratos_speed.sh`'s case, run side by side).
 
 use crate::grid::{MAX_NODES, Mesh, Shape};
 use crate::math::dim::pad;
@@ -47,6 +57,14 @@ impl<const D: usize> Default for Located<D> {
 }
 
 impl<const D: usize> Located<D> {
+    /// Whether the storage order of the points is far from their element order (see the
+    /// module notes): more than a quarter of the points consecutive in `order` are not
+    /// consecutive in storage.
+    pub fn scattered(&self) -> bool {
+        let breaks = self.order.windows(2).filter(|w| w[1] != w[0] + 1).count();
+        4 * breaks > self.order.len()
+    }
+
     /// Point p's domain half-widths (zero under the linear basis, which has none).
     #[inline]
     pub fn half(&self, p: usize) -> [f64; D] {

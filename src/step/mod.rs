@@ -446,7 +446,8 @@ impl<const D: usize> Stepper<D> {
         &self.pi
     }
 
-    /// Advance from time t by dt. On error the particles are unchanged.
+    /// Advance from time t by dt. On error the particles are unchanged (but perhaps stored in
+    /// another order, see [`locate`]).
     pub fn step(&mut self, model: &Model<D>, particles: &mut Particles<D>, t: f64, dt: f64) -> Result<StepReport, StepError> {
         let mesh = &model.mesh;
         let mixed = self.settings.formulation == Formulation::Mixed;
@@ -460,6 +461,17 @@ impl<const D: usize> Stepper<D> {
 
         let clock = Instant::now();
         locate::locate(mesh, particles, &mut self.located).map_err(|o| StepError::OutsideGrid { particle: o.particle, x: o.x, dim: D })?;
+        if self.located.scattered() && model.surface_loads.is_empty() && model.pressures.is_empty() {
+            // Store the points in element order (the loads on a body's boundary hold points by
+            // index: with them the points keep their order).
+            let order = std::mem::take(&mut self.located.order);
+            particles.permute(&order);
+            locate::locate(mesh, particles, &mut self.located).map_err(|o| StepError::OutsideGrid {
+                particle: o.particle,
+                x: o.x,
+                dim: D,
+            })?;
+        }
         times.locate = clock.elapsed().as_secs_f64();
 
         let clock = Instant::now();
