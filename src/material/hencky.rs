@@ -131,7 +131,6 @@ impl Spectral {
     /// of a scalar s(ε) with ∂s/∂ε_b = `ds`: [`Self::derivative`] along every e_k ⊗ e_l, with
     /// what the directions share (the rotation factor of a plane state) formed once; written
     /// into `dtau` and `dscalar`.
-    #[inline]
     pub fn tangent<const D: usize>(
         &self,
         tau: &[f64; 3],

@@ -39,12 +39,14 @@ use time_scheme::Integrator;
 /// Why a step failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepError {
+    /// `particle`: the point's id ([`crate::particles::Particles::id`]), as in the snapshots.
     #[error("material point {particle} at {} m left the background grid", point(x, *dim))]
     OutsideGrid { particle: usize, x: [f64; 3], dim: usize },
     #[error("Newton did not converge in {iterations} iterations (|r|/F = {residual:.3e})")]
     NotConverged { iterations: usize, residual: f64 },
     #[error("Newton diverged at iteration {iteration} (|r| = {residual:.3e})")]
     Diverged { iteration: usize, residual: f64 },
+    /// `particle`: the point's id, as in the snapshots.
     #[error("an element inverted at Newton iteration {iteration} (det f = {det:.3e} at material point {particle}, {})", point(x, *dim))]
     Inverted { iteration: usize, det: f64, particle: usize, x: [f64; 3], dim: usize },
     #[error("linear solve failed at Newton iteration {iteration}: {message}")]
@@ -460,17 +462,15 @@ impl<const D: usize> Stepper<D> {
         }
 
         let clock = Instant::now();
-        locate::locate(mesh, particles, &mut self.located).map_err(|o| StepError::OutsideGrid { particle: o.particle, x: o.x, dim: D })?;
+        let outside = |o: locate::Outside| StepError::OutsideGrid { particle: particles.id[o.particle] as usize, x: o.x, dim: D };
+        locate::locate(mesh, particles, &mut self.located).map_err(outside)?;
         if self.located.scattered() && model.surface_loads.is_empty() && model.pressures.is_empty() {
             // Store the points in element order (the loads on a body's boundary hold points by
             // index: with them the points keep their order).
             let order = std::mem::take(&mut self.located.order);
             particles.permute(&order);
-            locate::locate(mesh, particles, &mut self.located).map_err(|o| StepError::OutsideGrid {
-                particle: o.particle,
-                x: o.x,
-                dim: D,
-            })?;
+            let outside = |o: locate::Outside| StepError::OutsideGrid { particle: particles.id[o.particle] as usize, x: o.x, dim: D };
+            locate::locate(mesh, particles, &mut self.located).map_err(outside)?;
         }
         times.locate = clock.elapsed().as_secs_f64();
 

@@ -228,7 +228,7 @@ pub fn solve<const D: usize>(
             return Err(StepError::Inverted {
                 iteration: it,
                 det: e.det,
-                particle: e.particle,
+                particle: inp.asm.particles.id[e.particle] as usize,
                 x: std::array::from_fn(|k| if k < D { x[k] } else { 0.0 }),
                 dim: D,
             });

@@ -66,7 +66,6 @@ impl MohrCoulomb {
         }
     }
 
-    #[inline]
     fn evaluate(&self, be_trial: &Mat3, pressure: Option<f64>) -> Update {
         let spectral = Spectral::of(be_trial);
         let k = self.elastic.bulk;
@@ -102,7 +101,6 @@ impl MohrCoulomb {
         Update { spectral, order, transmitted, ret, tau, dgamma, pi_law, capped }
     }
 
-    #[inline]
     fn response(&self, u: &Update) -> Response {
         let regime = match (u.ret.branch, u.capped) {
             (Branch::Apex, _) | (_, true) => Regime::Apex,
@@ -114,7 +112,6 @@ impl MohrCoulomb {
     }
 
     /// Principal derivatives of an update: (∂τₐ/∂ε_b, ∂π_law/∂ε_b, ∂τₐ/∂π_h, ∂π_law/∂π_h).
-    #[inline]
     fn principal_tangent(&self, u: &Update) -> ([[f64; 3]; 3], [f64; 3], [f64; 3], f64) {
         let (k, g2) = (self.elastic.bulk, 2.0 * self.elastic.shear);
         let kron = |a: usize, b: usize| if a == b { 1.0 } else { 0.0 };
@@ -175,7 +172,6 @@ impl ConstitutiveLaw for MohrCoulomb {
         self.response(&self.evaluate(be_trial, pressure))
     }
 
-    #[inline]
     fn update_with_tangent<const D: usize>(
         &self,
         be_trial: &Mat3,
