@@ -462,15 +462,15 @@ impl<const D: usize> Stepper<D> {
         }
 
         let clock = Instant::now();
-        let outside = |o: locate::Outside| StepError::OutsideGrid { particle: particles.id[o.particle] as usize, x: o.x, dim: D };
-        locate::locate(mesh, particles, &mut self.located).map_err(outside)?;
+        // A point that left the grid, named by its id.
+        let outside = |ids: &[u32], o: locate::Outside| StepError::OutsideGrid { particle: ids[o.particle] as usize, x: o.x, dim: D };
+        locate::locate(mesh, particles, &mut self.located).map_err(|o| outside(&particles.id, o))?;
         if self.located.scattered() && model.surface_loads.is_empty() && model.pressures.is_empty() {
             // Store the points in element order (the loads on a body's boundary hold points by
             // index: with them the points keep their order).
             let order = std::mem::take(&mut self.located.order);
             particles.permute(&order);
-            let outside = |o: locate::Outside| StepError::OutsideGrid { particle: particles.id[o.particle] as usize, x: o.x, dim: D };
-            locate::locate(mesh, particles, &mut self.located).map_err(outside)?;
+            locate::locate(mesh, particles, &mut self.located).map_err(|o| outside(&particles.id, o))?;
         }
         times.locate = clock.elapsed().as_secs_f64();
 
