@@ -1,12 +1,13 @@
 //! How VTU arrays are stored: compressed, in the file's raw appended section.
 //!
-//! vtkio writes VTK XML with every array inline, base64 of a u64 byte count and the bytes,
-//! uncompressed (its compressing path feeds the compressor one value at a time: 0.3 s per MB).
-//! [`encode`] moves each array into an `<AppendedData encoding="raw">` section, compressed in
-//! VTK's block layout: at the array's offset, the header [number of blocks, block size, size of
+//! [`AppendedFile`] writes the VTK XML document with each array in an `<AppendedData
+//! encoding="raw">` section, compressed in VTK's block layout: at the array's offset, the header [number of blocks, block size, size of
 //! the last block (0: full), compressed size of each block] as u64, then the compressed blocks.
 //! That is what VTK's own writer does by default (`SetDataModeToAppended`, raw encoding), and it
-//! skips base64's third more bytes. Two compressors, as VTK names them:
+//! skips base64's third more bytes. (vtkio writes every array inline, base64 of the
+//! uncompressed bytes, and its compressing path feeds the compressor one value at a time, 0.3 s
+//! per MB; talus once had it write inline and moved the arrays afterwards, which took half of a
+//! snapshot's time.) Two compressors, as VTK names them:
 //!
 //! - `vtkZLibDataCompressor` (the default): zlib at level 1 in VTK's 32 KiB blocks, read by
 //!   every ParaView ≥ 5.0. On a snapshot of the seed wall column in flow (22,800 points, all
@@ -110,48 +111,125 @@ fn blocks(raw: &[u8], c: Compression) -> std::io::Result<Vec<u8>> {
     Ok(out)
 }
 
-/// vtkio's uncompressed inline XML → the appended, compressed file.
-pub fn encode(xml: &str, c: Compression) -> std::io::Result<Vec<u8>> {
-    let head = "header_type=\"UInt64\"";
-    let at = xml.find(head).ok_or_else(|| bad("no 64-bit header type"))? + head.len();
-    // The inline arrays: (start of the element's '>', end of its content), and the raw bytes.
-    let mut spans = Vec::new();
-    let mut from = at;
-    while let Some(i) = xml[from..].find("format=\"binary\"") {
-        let attr = from + i;
-        let open = attr + xml[attr..].find('>').ok_or_else(|| bad("unclosed DataArray"))?;
-        let close = open + xml[open..].find("</DataArray>").ok_or_else(|| bad("unclosed DataArray"))?;
-        spans.push((attr, open, close));
-        from = close;
-    }
-    let arrays: Vec<Vec<u8>> = spans
-        .par_iter()
-        .map(|&(_, open, close)| {
-            let raw = BASE64.decode(xml[open + 1..close].trim()).map_err(|e| bad(&e.to_string()))?;
-            blocks(raw.get(8..).ok_or_else(|| bad("short array"))?, c)
-        })
-        .collect::<Result<_, _>>()?;
+/// The values of one VTU data array, in the file's byte order (little-endian).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Values {
+    F32(Vec<f32>),
+    F64(Vec<f64>),
+    U8(Vec<u8>),
+    I32(Vec<i32>),
+    U32(Vec<u32>),
+    U64(Vec<u64>),
+}
 
-    let end = xml.rfind("</VTKFile>").ok_or_else(|| bad("no </VTKFile>"))?;
-    let mut out = Vec::with_capacity(xml.len() / 3);
-    out.extend_from_slice(&xml.as_bytes()[..at]);
-    out.extend_from_slice(format!(" compressor=\"{}\"", c.vtk_name()).as_bytes());
-    let (mut rest, mut offset) = (at, 0usize);
-    for (&(attr, open, close), a) in spans.iter().zip(&arrays) {
-        out.extend_from_slice(&xml.as_bytes()[rest..attr]);
-        out.extend_from_slice(format!("format=\"appended\" offset=\"{offset}\"").as_bytes());
-        out.extend_from_slice(&xml.as_bytes()[attr + "format=\"binary\"".len()..open]);
-        out.extend_from_slice(b"/>");
-        offset += a.len();
-        rest = close + "</DataArray>".len();
+impl Values {
+    fn vtk_type(&self) -> &'static str {
+        match self {
+            Self::F32(_) => "Float32",
+            Self::F64(_) => "Float64",
+            Self::U8(_) => "UInt8",
+            Self::I32(_) => "Int32",
+            Self::U32(_) => "UInt32",
+            Self::U64(_) => "UInt64",
+        }
     }
-    out.extend_from_slice(&xml.as_bytes()[rest..end]);
-    out.extend_from_slice(b"<AppendedData encoding=\"raw\">\n_");
-    for a in &arrays {
-        out.extend_from_slice(a);
+
+    fn bytes(&self) -> Vec<u8> {
+        fn le<T: Copy, const N: usize>(v: &[T], f: impl Fn(T) -> [u8; N]) -> Vec<u8> {
+            v.iter().flat_map(|&x| f(x)).collect()
+        }
+        match self {
+            Self::F32(v) => le(v, f32::to_le_bytes),
+            Self::F64(v) => le(v, f64::to_le_bytes),
+            Self::U8(v) => v.clone(),
+            Self::I32(v) => le(v, i32::to_le_bytes),
+            Self::U32(v) => le(v, u32::to_le_bytes),
+            Self::U64(v) => le(v, u64::to_le_bytes),
+        }
     }
-    out.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
-    Ok(out)
+
+    /// The smallest and largest value over all components (VTK's RangeMin, RangeMax).
+    fn range(&self) -> Option<(f64, f64)> {
+        fn mm(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+            it.fold(None, |r, x| Some(r.map_or((x, x), |(a, b): (f64, f64)| (a.min(x), b.max(x)))))
+        }
+        match self {
+            Self::F32(v) => mm(v.iter().map(|&x| x as f64)),
+            Self::F64(v) => mm(v.iter().copied()),
+            Self::U8(v) => mm(v.iter().map(|&x| x as f64)),
+            Self::I32(v) => mm(v.iter().map(|&x| x as f64)),
+            Self::U32(v) => mm(v.iter().map(|&x| x as f64)),
+            Self::U64(v) => mm(v.iter().map(|&x| x as f64)),
+        }
+    }
+}
+
+/// One array's tag and bytes, waiting for its offset.
+struct Pending {
+    /// The document's text before the array's tag.
+    before: String,
+    /// The tag's attributes before `format` (type, name, components).
+    head: String,
+    /// The tag's attributes after `offset` (the range).
+    tail: String,
+    raw: Vec<u8>,
+}
+
+/// A VTK XML document whose arrays go, compressed, into its raw appended section, as VTK's own
+/// writer lays them out: written as text and arrays in document order, then [`finish`]ed.
+///
+/// [`finish`]: AppendedFile::finish
+pub struct AppendedFile {
+    compression: Compression,
+    pending: Vec<Pending>,
+    text: String,
+}
+
+impl AppendedFile {
+    /// A document of VTK type `kind` ("UnstructuredGrid"), its `<VTKFile>` element opened.
+    pub fn new(kind: &str, compression: Compression) -> Self {
+        let text = format!(
+            "<VTKFile type=\"{kind}\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" compressor=\"{}\">",
+            compression.vtk_name()
+        );
+        Self { compression, pending: Vec::new(), text }
+    }
+
+    /// Append XML text.
+    pub fn text(&mut self, s: &str) {
+        self.text.push_str(s);
+    }
+
+    /// Append a `<DataArray>` of `components` per tuple (1: a scalar; no attribute written).
+    pub fn array(&mut self, name: &str, components: usize, values: &Values) {
+        let mut head = format!("type=\"{}\" Name=\"{name}\"", values.vtk_type());
+        if components > 1 {
+            head.push_str(&format!(" NumberOfComponents=\"{components}\""));
+        }
+        let tail = values.range().map(|(lo, hi)| format!(" RangeMin=\"{lo}\" RangeMax=\"{hi}\"")).unwrap_or_default();
+        self.pending.push(Pending { before: std::mem::take(&mut self.text), head, tail, raw: values.bytes() });
+    }
+
+    /// The file: the arrays compressed in parallel (each on its own, so the bytes are the same
+    /// for any thread count), their offsets in place, the appended section after the document.
+    pub fn finish(self) -> std::io::Result<Vec<u8>> {
+        let c = self.compression;
+        let arrays: Vec<Vec<u8>> = self.pending.par_iter().map(|p| blocks(&p.raw, c)).collect::<Result<_, _>>()?;
+        let mut out = Vec::with_capacity(self.text.len() + arrays.iter().map(Vec::len).sum::<usize>() + 4096);
+        let mut offset = 0usize;
+        for (p, a) in self.pending.iter().zip(&arrays) {
+            out.extend_from_slice(p.before.as_bytes());
+            out.extend_from_slice(format!("<DataArray {} format=\"appended\" offset=\"{offset}\"{}/>", p.head, p.tail).as_bytes());
+            offset += a.len();
+        }
+        out.extend_from_slice(self.text.as_bytes());
+        out.extend_from_slice(b"<AppendedData encoding=\"raw\">\n_");
+        for a in &arrays {
+            out.extend_from_slice(a);
+        }
+        out.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
+        Ok(out)
+    }
 }
 
 /// The value of attribute `name` in the tag text `tag`.
@@ -227,17 +305,15 @@ pub fn import(path: &std::path::Path) -> Result<vtkio::Vtk, String> {
 mod tests {
     use super::*;
 
-    /// An inline XML of vtkio's form holding the given arrays.
-    fn inline(arrays: &[(&str, &[u8])]) -> String {
-        let mut s =
-            String::from("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"><X>");
+    /// A file holding the given byte arrays, between the texts "<X>" and "</X>".
+    fn appended(arrays: &[(String, Vec<u8>)], c: Compression) -> Vec<u8> {
+        let mut f = AppendedFile::new("X", c);
+        f.text("<X>");
         for (name, raw) in arrays {
-            let mut b = (raw.len() as u64).to_le_bytes().to_vec();
-            b.extend_from_slice(raw);
-            s.push_str(&format!("<DataArray type=\"UInt8\" Name=\"{name}\" format=\"binary\">\n{}\n</DataArray>", BASE64.encode(&b)));
+            f.array(name, 1, &Values::U8(raw.clone()));
         }
-        s.push_str("</X></VTKFile>");
-        s
+        f.text("</X>");
+        f.finish().unwrap()
     }
 
     #[test]
@@ -247,21 +323,40 @@ mod tests {
             // Empty, short, exactly one block, one block and a byte, several blocks.
             let arrays: Vec<(String, Vec<u8>)> =
                 [0, 5, c.block(), c.block() + 1, 3 * c.block() + 17].iter().map(|&n| (format!("a{n}"), noise(n))).collect();
-            let named: Vec<(&str, &[u8])> = arrays.iter().map(|(n, a)| (n.as_str(), a.as_slice())).collect();
-            let xml = inline(&named);
-            let file = encode(&xml, c).unwrap();
-            assert!(!file.windows(15).any(|w| w == b"format=\"binary\""), "{c:?}: an array stayed inline");
-            let back = decode(&file).unwrap();
-            // Back to vtkio's form, byte for byte but for the whitespace around base64.
-            assert_eq!(String::from_utf8(back).unwrap().replace('\n', ""), xml.replace('\n', ""), "{c:?}");
+            let file = appended(&arrays, c);
+            let back = String::from_utf8(decode(&file).unwrap()).unwrap();
+            assert!(
+                back.contains("<X><DataArray") && back.ends_with("</X></VTKFile>\n") && !back.contains("compressor"),
+                "{c:?}: {back:.200}"
+            );
+            // Back to vtkio's inline form: base64 of the byte count and the bytes, array by array.
+            for (name, raw) in &arrays {
+                let at = back.find(&format!("Name=\"{name}\" format=\"binary\"")).unwrap_or_else(|| panic!("{c:?}: {name} not inline"));
+                let open = at + back[at..].find('>').unwrap() + 1;
+                let close = open + back[open..].find("</DataArray>").unwrap();
+                let bytes = BASE64.decode(&back[open..close]).unwrap();
+                assert_eq!(bytes[..8], (raw.len() as u64).to_le_bytes(), "{c:?}: {name}");
+                assert!(bytes[8..] == raw[..], "{c:?}: {name} changed");
+            }
         }
     }
 
     #[test]
+    fn arrays_carry_their_type_components_and_range() {
+        let mut f = AppendedFile::new("X", Compression::Zlib);
+        f.array("v", 3, &Values::F32(vec![1.5, -2.0, 0.25, 7.0, 0.0, 3.0]));
+        f.array("n", 1, &Values::I32(vec![]));
+        let file = f.finish().unwrap();
+        let text = String::from_utf8_lossy(&file);
+        assert!(text.contains("<DataArray type=\"Float32\" Name=\"v\" NumberOfComponents=\"3\" format=\"appended\" offset=\"0\" RangeMin=\"-2\" RangeMax=\"7\"/>"), "{text:.400}");
+        // An empty array has no range.
+        assert!(text.contains("Name=\"n\" format=\"appended\" offset=\""), "{text:.400}");
+    }
+
+    #[test]
     fn damaged_files_are_errors_not_panics() {
-        let xml = inline(&[("a", &[7u8; 3000]), ("b", &[1, 2, 3])]);
         for c in [Compression::Lzma, Compression::Zlib] {
-            let file = encode(&xml, c).unwrap();
+            let file = appended(&[("a".into(), vec![7u8; 3000]), ("b".into(), vec![1, 2, 3])], c);
             // Cut inside the first array's blocks and inside the second's header.
             let data = file.windows(7).position(|w| w == b"raw\">\n_").unwrap() + 7;
             for cut in [data + 40, data + 70] {

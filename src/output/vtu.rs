@@ -15,14 +15,12 @@
 //! active flag and (mixed formulation) the nodal pressure p = −π/J̄ ≈ −π (compression positive).
 
 use super::atomic::write_atomic;
-use super::vtk_encoding::{Compression, encode};
+use super::vtk_encoding::{AppendedFile, Compression, Values};
 use crate::math::tensor::{Mat3, dev, norm};
 use crate::model::Model;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use vtkio::model::*;
-use vtkio::xml::Compressor;
 
 /// Bytes of floating-point values in the files.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -109,10 +107,10 @@ impl Default for SnapshotFormat {
     }
 }
 
-fn floats(values: Vec<f64>, precision: Precision) -> IOBuffer {
+fn floats(values: Vec<f64>, precision: Precision) -> Values {
     match precision {
-        Precision::Single => IOBuffer::F32(values.into_iter().map(|v| v as f32).collect()),
-        Precision::Double => IOBuffer::F64(values),
+        Precision::Single => Values::F32(values.into_iter().map(|v| v as f32).collect()),
+        Precision::Double => Values::F64(values),
     }
 }
 
@@ -125,67 +123,87 @@ fn tensor(m: &Mat3) -> [f64; 9] {
     [m[(0, 0)], m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(1, 1)], m[(1, 2)], m[(2, 0)], m[(2, 1)], m[(2, 2)]]
 }
 
-/// Encode `piece` and write it to `path`, with the simulated `time` as its `TimeValue`.
-fn write(path: &Path, piece: UnstructuredGridPiece, time: Option<f64>, compression: Compression) -> std::io::Result<()> {
-    let vtk = Vtk {
-        version: Version::new_xml(1, 0),
-        title: String::new(),
-        byte_order: ByteOrder::LittleEndian,
-        data: DataSet::inline(piece),
-        file_path: None,
-    };
-    let failed = |e: &dyn std::fmt::Display| std::io::Error::other(format!("VTU encoding failed: {e}"));
-    let file = vtk.try_into_xml_format(Compressor::None, 0).map_err(|e| failed(&e))?;
-    let mut bytes = Vec::new();
-    file.write(&mut bytes).map_err(|e| failed(&e))?;
-    let mut text = String::from_utf8(bytes).map_err(|e| failed(&e))?;
+/// A point field: its name, components (1, 3 or 9: scalar, vector, tensor) and values.
+struct Field {
+    name: &'static str,
+    components: usize,
+    values: Values,
+}
+
+/// Write an unstructured grid to `path`: its points, cells (connectivity, offsets, VTK cell
+/// types) and point fields, with the simulated `time` as its `TimeValue`.
+fn write(
+    path: &Path,
+    points: Values,
+    cells: (Vec<u64>, Vec<u64>, Vec<u8>),
+    fields: &[Field],
+    time: Option<f64>,
+    c: Compression,
+) -> std::io::Result<()> {
+    let (connectivity, offsets, types) = cells;
+    let mut f = AppendedFile::new("UnstructuredGrid", c);
+    f.text("<UnstructuredGrid>");
     if let Some(t) = time {
-        // vtkio has no dataset field data: the TimeValue array goes in before the piece, where
-        // VTK's reader looks for it.
-        let at = text.find("<Piece").ok_or_else(|| failed(&"no <Piece> element"))?;
-        let field = format!(
+        f.text(&format!(
             "<FieldData><DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{t:e}</DataArray></FieldData>"
-        );
-        text.insert_str(at, &field);
+        ));
     }
-    write_atomic(path, &encode(&text, compression)?)
+    let n_points = match &points {
+        Values::F32(v) => v.len() / 3,
+        Values::F64(v) => v.len() / 3,
+        _ => unreachable!("points are floating point"),
+    };
+    f.text(&format!("<Piece NumberOfPoints=\"{n_points}\" NumberOfCells=\"{}\">", types.len()));
+    // The first field of each kind is the active one ParaView colours by.
+    let mut active = String::new();
+    for (kind, components) in [("Scalars", 1), ("Vectors", 3), ("Tensors", 9)] {
+        if let Some(a) = fields.iter().find(|a| a.components == components) {
+            active.push_str(&format!(" {kind}=\"{}\"", a.name));
+        }
+    }
+    f.text(&format!("<PointData{active}>"));
+    for a in fields {
+        f.array(a.name, a.components, &a.values);
+    }
+    f.text("</PointData><Points>");
+    f.array("Points", 3, &points);
+    f.text("</Points><Cells>");
+    f.array("connectivity", 1, &Values::U64(connectivity));
+    f.array("offsets", 1, &Values::U64(offsets));
+    f.array("types", 1, &Values::U8(types));
+    f.text("</Cells></Piece></UnstructuredGrid>");
+    write_atomic(path, &f.finish()?)
 }
 
 /// Write the particles of `p` at simulated `time` to `path`.
 pub fn write_particles<const D: usize>(path: &Path, p: &Particles<D>, time: f64, format: &SnapshotFormat) -> std::io::Result<()> {
     let n = p.len();
-    let cells = Cells {
-        cell_verts: VertexNumbers::XML { connectivity: (0..n as u64).collect(), offsets: (1..=n as u64).collect() },
-        types: vec![CellType::Vertex; n],
-    };
     let fl = |v: Vec<f64>| floats(v, format.precision);
-    let ids = |v: &[u16]| v.iter().map(|&m| m as i32).collect::<Vec<_>>();
-    let point = format
+    let ids = |v: &[u16]| Values::I32(v.iter().map(|&m| m as i32).collect());
+    let field = |name, components, values| Field { name, components, values };
+    let fields: Vec<Field> = format
         .particle_fields
         .iter()
         .map(|f| match f {
-            ParticleField::Displacement => Attribute::vectors("displacement").with_data(fl(vec3(&p.u))),
-            ParticleField::Velocity => Attribute::vectors("velocity").with_data(fl(vec3(&p.v))),
-            ParticleField::Acceleration => Attribute::vectors("acceleration").with_data(fl(vec3(&p.a))),
-            ParticleField::Stress => Attribute::tensors("stress").with_data(fl(p.stress.iter().flat_map(tensor).collect())),
-            ParticleField::Pressure => Attribute::scalars("pressure", 1).with_data(fl(p.stress.iter().map(|s| -s.trace() / 3.0).collect())),
-            ParticleField::VonMises => {
-                Attribute::scalars("von_mises", 1).with_data(fl(p.stress.iter().map(|s| 1.5f64.sqrt() * norm(&dev(s))).collect()))
-            }
-            ParticleField::PlasticStrain => {
-                Attribute::scalars("plastic_strain", 1).with_data(fl(p.history.iter().map(|h| h.eps_p).collect()))
-            }
-            ParticleField::J => Attribute::scalars("J", 1).with_data(fl(p.f.iter().map(|f| f.determinant()).collect())),
-            ParticleField::Mass => Attribute::scalars("mass", 1).with_data(fl(p.mass.clone())),
-            ParticleField::Volume => Attribute::scalars("volume", 1).with_data(fl((0..n).map(|i| p.volume(i)).collect())),
-            ParticleField::Regime => Attribute::scalars("regime", 1).with_data(p.regime.clone()),
-            ParticleField::Material => Attribute::scalars("material", 1).with_data(ids(&p.material)),
-            ParticleField::Body => Attribute::scalars("body", 1).with_data(ids(&p.body)),
-            ParticleField::Id => Attribute::scalars("id", 1).with_data(p.id.clone()),
+            ParticleField::Displacement => field("displacement", 3, fl(vec3(&p.u))),
+            ParticleField::Velocity => field("velocity", 3, fl(vec3(&p.v))),
+            ParticleField::Acceleration => field("acceleration", 3, fl(vec3(&p.a))),
+            ParticleField::Stress => field("stress", 9, fl(p.stress.iter().flat_map(tensor).collect())),
+            ParticleField::Pressure => field("pressure", 1, fl(p.stress.iter().map(|s| -s.trace() / 3.0).collect())),
+            ParticleField::VonMises => field("von_mises", 1, fl(p.stress.iter().map(|s| 1.5f64.sqrt() * norm(&dev(s))).collect())),
+            ParticleField::PlasticStrain => field("plastic_strain", 1, fl(p.history.iter().map(|h| h.eps_p).collect())),
+            ParticleField::J => field("J", 1, fl(p.f.iter().map(|f| f.determinant()).collect())),
+            ParticleField::Mass => field("mass", 1, fl(p.mass.clone())),
+            ParticleField::Volume => field("volume", 1, fl((0..n).map(|i| p.volume(i)).collect())),
+            ParticleField::Regime => field("regime", 1, Values::U8(p.regime.clone())),
+            ParticleField::Material => field("material", 1, ids(&p.material)),
+            ParticleField::Body => field("body", 1, ids(&p.body)),
+            ParticleField::Id => field("id", 1, Values::U32(p.id.clone())),
         })
         .collect();
-    let piece = UnstructuredGridPiece { points: fl(vec3(&p.x)), cells, data: Attributes { point, cell: vec![] } };
-    write(path, piece, Some(time), format.compression)
+    // One vertex cell (VTK type 1) per point.
+    let cells = ((0..n as u64).collect(), (1..=n as u64).collect(), vec![1u8; n]);
+    write(path, fl(vec3(&p.x)), cells, &fields, Some(time), format.compression)
 }
 
 /// Nodal fields of a grid snapshot.
@@ -208,18 +226,15 @@ pub fn write_grid<const D: usize>(
     let mesh = &model.mesh;
     let nn = mesh.kind.nodes() as u64;
     let ne = mesh.n_elements() as u64;
-    let cell_type = mesh.kind.vtk_cell();
-    let cells = Cells {
-        cell_verts: VertexNumbers::XML {
-            connectivity: mesh.geometric_connectivity().iter().map(|&c| c as u64).collect(),
-            offsets: (1..=ne).map(|e| e * nn).collect(),
-        },
-        types: vec![cell_type; ne as usize],
-    };
+    let cells = (
+        mesh.geometric_connectivity().iter().map(|&c| c as u64).collect(),
+        (1..=ne).map(|e| e * nn).collect(),
+        vec![mesh.kind.vtk_cell() as u8; ne as usize],
+    );
     let fl = |v: Vec<f64>| floats(v, format.precision);
     // Bit k set: displacement component k fixed.
     let fixity: Vec<i32> = model.fixed.iter().map(|f| (0..D).map(|k| (f[k] as i32) << k).sum()).collect();
-    let mut point = vec![Attribute::scalars("fixity", 1).with_data(fixity)];
+    let mut fields = vec![Field { name: "fixity", components: 1, values: Values::I32(fixity) }];
     let time = snapshot.as_ref().map(|(t, _)| *t);
     if let Some((_, f)) = snapshot {
         // A periodic mesh's far nodes show their images' values (they share the unknowns).
@@ -236,22 +251,21 @@ pub fn write_grid<const D: usize>(
         };
         for field in &format.grid_fields {
             match field {
-                GridField::Mass => point.push(Attribute::scalars("mass", 1).with_data(fl(f.mass.to_vec()))),
-                GridField::Velocity => point.push(Attribute::vectors("velocity").with_data(fl(vec3(f.velocity)))),
+                GridField::Mass => fields.push(Field { name: "mass", components: 1, values: fl(f.mass.to_vec()) }),
+                GridField::Velocity => fields.push(Field { name: "velocity", components: 3, values: fl(vec3(f.velocity)) }),
                 GridField::Active => {
-                    point.push(Attribute::scalars("active", 1).with_data(f.active.iter().map(|&a| a as u8).collect::<Vec<_>>()))
+                    fields.push(Field { name: "active", components: 1, values: Values::U8(f.active.iter().map(|&a| a as u8).collect()) })
                 }
                 GridField::Pressure => {
                     if let Some(p) = f.pressure {
                         let pr = p.iter().zip(f.active).map(|(&pi, &a)| if a { -pi } else { 0.0 }).collect();
-                        point.push(Attribute::scalars("pressure", 1).with_data(fl(pr)));
+                        fields.push(Field { name: "pressure", components: 1, values: fl(pr) });
                     }
                 }
             }
         }
     }
-    let piece = UnstructuredGridPiece { points: fl(vec3(&mesh.nodes)), cells, data: Attributes { point, cell: vec![] } };
-    write(path, piece, time, format.compression)
+    write(path, fl(vec3(&mesh.nodes)), cells, &fields, time, format.compression)
 }
 
 /// A PVD collection: (time, file name relative to the PVD).
@@ -270,6 +284,7 @@ pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> 
 mod tests {
     use super::*;
     use crate::particles::Particles;
+    use vtkio::model::*;
 
     fn read(path: &Path) -> UnstructuredGridPiece {
         let v = super::super::vtk_encoding::import(path).expect("talus reads the file back");
