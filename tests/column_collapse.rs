@@ -57,7 +57,10 @@ fn quick_free_column_conserves_mass_moves_out_and_stays_symmetric() {
             // (formulation::irreducible::add_points_affine): the same sums in another order.
             // And once more, by 1.4e-11 (from 2.5220026809227356), when the points began to be
             // stored in the grid's element order (step::locate): P2G's sums in another order.
-            let before = 2.5220026809582774;
+            // And by 2.7e-5 (from 2.5220026809582774) when Newton's Krylov solves began to stop
+            // at a relative residual of 1e-6 instead of 1e-10 (linalg::solver's inexact Newton):
+            // other iterates within Newton's tolerance, which the flow amplifies.
+            let before = 2.5219356472761842;
             let got = col.runout_right.unwrap();
             assert!((got - before).abs() < 1e-12 * before, "{got:.17e} vs {before:.17e} pinned");
         }

@@ -82,7 +82,9 @@ fn a_3d_case_runs_to_paraview_output_on_hexahedra_and_tetrahedra() {
             let uz = u.chunks(3).map(|c| c[2]).sum::<f64>() / s.particles as f64;
             let ux = u.chunks(3).map(|c| c[0].abs()).fold(0.0, f64::max);
             assert!((uz + fall).abs() < 1e-6 * fall, "{element} {formulation}: mean fall {uz} vs {fall}");
-            assert!(ux < 1e-9, "{element} {formulation}: lateral motion {ux}");
+            // Nothing pushes sideways: the lateral motion is the solves' error, Newton's residual
+            // test and its Krylov solves (both to 1e-6 relative) bound it at ~1e-6 of the fall.
+            assert!(ux < 1e-6 * fall, "{element} {formulation}: lateral motion {ux}");
             // `talus plot` reads a 3D snapshot as its side view (x, z) and draws the run.
             let snap = talus::output::read::read_snapshot(&dir.join("particles_00000.vtu"), 0.0).unwrap();
             assert!(snap.three_d);

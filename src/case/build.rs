@@ -705,6 +705,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         stabilization: sv.stabilization,
         ppp: sv.ppp,
         linear_solver: sv.linear_solver,
+        preconditioner: sv.preconditioner,
         reuse_tangent: sv.newton == NewtonName::Adaptive,
         transfer: sv.transfer,
         pic_fraction: sv.pic_fraction,

@@ -3,7 +3,7 @@
 //! solver's defaults are those of [`StepSettings::default`], the one place they are set.
 
 use crate::grid::Diagonal;
-use crate::linalg::LinearSolverKind;
+use crate::linalg::{LinearSolverKind, Preconditioner};
 use crate::model::{SideCondition, TimeFunction};
 use crate::output::vtk_encoding::Compression;
 use crate::output::vtu::{GridField, ParticleField, Precision};
@@ -590,6 +590,8 @@ pub struct SolverSpec {
     pub max_step_cuts: usize,
     #[serde(default = "default_linear")]
     pub linear_solver: LinearSolverKind,
+    #[serde(default = "default_preconditioner")]
+    pub preconditioner: Preconditioner,
     #[serde(default = "default_newton")]
     pub newton: NewtonName,
     /// PPP factor: α = stabilization / G.
@@ -691,6 +693,9 @@ fn default_ppp() -> PppIntegration {
 
 fn default_linear() -> LinearSolverKind {
     StepSettings::default().linear_solver
+}
+fn default_preconditioner() -> Preconditioner {
+    StepSettings::default().preconditioner
 }
 fn default_newton() -> NewtonName {
     if StepSettings::default().reuse_tangent { NewtonName::Adaptive } else { NewtonName::Full }

@@ -11,7 +11,7 @@ pub mod solver;
 
 pub use dofs::DofMap;
 pub use pattern::{Pattern, Scatter};
-pub use solver::{LinearSolver, LinearSolverKind, SolveError, SolveStats, SolverState, SystemMatrix, make_solver};
+pub use solver::{LinearSolver, LinearSolverKind, Preconditioner, SolveError, SolveStats, SolverState, SystemMatrix, make_solver};
 
 /// Marker for "no degree of freedom" (fixed or inactive).
 pub const NONE: u32 = u32::MAX;

@@ -13,11 +13,18 @@
 //!   LLᵀ (3.0 against 1.6 ms). A solve is followed by iterative refinement when its residual is
 //!   not small (the near-incompressible mixed system).
 //! - [`Iterative`]: faer's matrix-free conjugate gradient (symmetric) or BiCGSTAB (unsymmetric),
-//!   preconditioned by point Jacobi. At small Δt the tangent is dominated by the lumped inertia
-//!   M/(β Δt²) and converges in a few iterations.
-//! - [`Auto`] (the default): Krylov first, with a capped iteration count; if that fails, the
-//!   direct solver takes over for the next factorisations. Small steps get the cheap solve,
-//!   large steps the robust one, without a setting to tune.
+//!   preconditioned by point Jacobi or by the zero-fill incomplete factorisation (faer-precond's
+//!   IC(0) for CG, ILU(0) for BiCGSTAB, refactored in place while the pattern stays). At small
+//!   Δt the tangent is dominated by the lumped inertia M/(β Δt²) and Jacobi converges in a few
+//!   iterations; at large Δt the stiffness couples the nodes and Jacobi needs hundreds.
+//! - [`Auto`] (the default): Krylov with Jacobi first, capped; then Krylov with the incomplete
+//!   factorisation for the next factorisations; then the direct solver for the next
+//!   factorisations. Small steps get the cheap solve, large steps the robust one, without a
+//!   setting to tune. Measured on the seed wall column (22,800 points, n ≈ 2,000 unknowns,
+//!   Drucker-Prager's unsymmetric tangent; Krylov to 1e-10): Jacobi needs 2.2, 4.9 and 30
+//!   BiCGSTAB iterations per solve at Δt = 1e-5, 1e-4 and 1e-3 s, ILU(0) 1, 2 and 5.5; run to
+//!   rest with `dt = "auto"` (steps of 0.4–4 ms) the solves took 6.2 s with Jacobi (falling
+//!   back to LU: 5.9 s with LU alone) and 3.2 s with ILU(0) (11 iterations per solve).
 //!
 //! Factorisations run on one thread (`Par::Seq`): the systems of a step are small, and this keeps
 //! every result bit-for-bit independent of the thread count.
@@ -31,7 +38,7 @@ use faer::sparse::linalg::cholesky::{CholeskySymbolicParams, LltRef, SymbolicCho
 use faer::sparse::linalg::lu::{LuRef, LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, MatRef, Side};
-use faer_precond::JacobiPrecond;
+use faer_precond::{Ic0, Ilu0, JacobiPrecond, SymbolicIc0, SymbolicIlu0};
 use std::sync::Arc;
 
 /// Which solver a case asks for.
@@ -114,7 +121,7 @@ pub trait LinearSolver: Send {
     fn restore(&mut self, _state: SolverState, _generation: u64) {}
 }
 
-/// A solver's memory across steps: [`Auto`]'s remaining direct factorisations, and whether
+/// A solver's memory across steps: [`Auto`]'s remaining direct and incomplete factorisations, and whether
 /// [`Direct`] found the current pattern's matrix indefinite (it then goes straight to LU).
 /// Without it a resumed run could take another path through the same equations and differ in
 /// the last bits.
@@ -122,13 +129,24 @@ pub trait LinearSolver: Send {
 pub struct SolverState {
     pub direct_left: u64,
     pub not_positive_definite: bool,
+    /// [`Auto`]'s remaining factorisations to start with the incomplete factorisation.
+    pub incomplete_left: u64,
 }
 
-pub fn make_solver(kind: LinearSolverKind) -> Box<dyn LinearSolver> {
+/// The relative residual ‖b − A x‖/‖b‖ to which Newton's corrections are solved by Krylov
+/// iterations (an inexact Newton method's forcing term, held constant). Newton's own residual
+/// falls by 1e-1 to 1e-2 per iteration at the large steps of a granular flow, so a correction
+/// solved to 1e-6 moves the iterates by far less than their own error; solving to 1e-10 took
+/// the seed wall column to rest with 11 ILU(0)-BiCGSTAB iterations per solve instead of 6.4,
+/// and the same Newton iterations (1,193 against 1,178).
+pub const NEWTON_KRYLOV_TOLERANCE: f64 = 1e-6;
+
+pub fn make_solver(kind: LinearSolverKind, preconditioner: Preconditioner) -> Box<dyn LinearSolver> {
+    let tol = NEWTON_KRYLOV_TOLERANCE;
     match kind {
         LinearSolverKind::Direct => Box::new(Direct::default()),
-        LinearSolverKind::Iterative => Box::new(Iterative::default()),
-        LinearSolverKind::Auto => Box::new(Auto::default()),
+        LinearSolverKind::Iterative => Box::new(Iterative { rel_tol: tol, ..Iterative::with(preconditioner) }),
+        LinearSolverKind::Auto => Box::new(Auto::with_tolerance(tol)),
     }
 }
 
@@ -266,7 +284,7 @@ impl LinearSolver for Direct {
     }
 
     fn state(&self, generation: u64) -> SolverState {
-        SolverState { direct_left: 0, not_positive_definite: self.not_spd == Some(generation) }
+        SolverState { not_positive_definite: self.not_spd == Some(generation), ..Default::default() }
     }
 
     fn restore(&mut self, state: SolverState, generation: u64) {
@@ -274,69 +292,116 @@ impl LinearSolver for Direct {
     }
 }
 
-/// Jacobi-preconditioned Krylov solver (CG or BiCGSTAB).
+/// What preconditions the Krylov solver.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preconditioner {
+    /// Point Jacobi: the diagonal.
+    #[default]
+    Jacobi,
+    /// The zero-fill incomplete factorisation on the matrix's own pattern: IC(0) for a
+    /// symmetric matrix (with CG), ILU(0) otherwise (with BiCGSTAB); point Jacobi where it
+    /// breaks down (a non-positive or zero pivot).
+    Incomplete,
+}
+
+/// The preconditioner built for the last factored matrix.
+enum Built {
+    Jacobi(JacobiPrecond<f64>),
+    /// IC(0) of the pattern generation it was analysed for.
+    Ic(u64, Ic0<u32, f64>),
+    Ilu(u64, Ilu0<u32, f64>),
+}
+
+/// Preconditioned Krylov solver (CG or BiCGSTAB).
 pub struct Iterative {
     pub rel_tol: f64,
     pub max_iters: usize,
-    precond: Option<JacobiPrecond<f64>>,
+    pub preconditioner: Preconditioner,
+    built: Option<Built>,
+    /// The incomplete factors of earlier patterns, kept to be refactored in place.
+    ic: Option<(u64, Ic0<u32, f64>)>,
+    ilu: Option<(u64, Ilu0<u32, f64>)>,
 }
 
 impl Default for Iterative {
     fn default() -> Self {
-        Self { rel_tol: 1e-10, max_iters: 5000, precond: None }
+        Self { rel_tol: 1e-10, max_iters: 5000, preconditioner: Preconditioner::Jacobi, built: None, ic: None, ilu: None }
+    }
+}
+
+impl Iterative {
+    pub fn with(preconditioner: Preconditioner) -> Self {
+        Self { preconditioner, ..Default::default() }
+    }
+
+    /// Put the last matrix's incomplete factors back where the next factorisation finds them.
+    fn keep(&mut self) {
+        match self.built.take() {
+            Some(Built::Ic(g, f)) => self.ic = Some((g, f)),
+            Some(Built::Ilu(g, f)) => self.ilu = Some((g, f)),
+            other => self.built = other,
+        }
+    }
+
+    /// IC(0) of a symmetric matrix, refactored in place while the pattern stays.
+    fn incomplete_cholesky(&mut self, a: &SystemMatrix<'_>) -> Option<Built> {
+        let generation = a.pattern.generation;
+        let mat = a.faer();
+        let mut f = match self.ic.take() {
+            Some((g, f)) if g == generation => f,
+            _ => Ic0::new_with_symbolic(SymbolicIc0::try_new(mat.symbolic()).ok()?),
+        };
+        let ok = f.refactorize(mat).is_ok();
+        let pivots_positive = ok && f.l_view().val().iter().all(|v| v.is_finite());
+        if pivots_positive {
+            Some(Built::Ic(generation, f))
+        } else {
+            self.ic = Some((generation, f));
+            None
+        }
+    }
+
+    /// ILU(0), refactored in place while the pattern stays.
+    fn incomplete_lu(&mut self, a: &SystemMatrix<'_>) -> Option<Built> {
+        let generation = a.pattern.generation;
+        let mat = a.faer();
+        let mut f = match self.ilu.take() {
+            Some((g, f)) if g == generation => f,
+            _ => Ilu0::new_with_symbolic(SymbolicIlu0::try_new(mat.symbolic()).ok()?),
+        };
+        let ok = f.refactorize(mat).is_ok() && f.u_view().val().iter().all(|v| v.is_finite());
+        if ok {
+            Some(Built::Ilu(generation, f))
+        } else {
+            self.ilu = Some((generation, f));
+            None
+        }
     }
 }
 
 impl LinearSolver for Iterative {
     fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
-        self.precond = Some(JacobiPrecond::try_from_diagonal(&a.diagonal()).map_err(|e| SolveError::Singular(format!("{e:?}")))?);
+        self.keep();
+        let incomplete = match self.preconditioner {
+            Preconditioner::Jacobi => None,
+            Preconditioner::Incomplete if a.symmetric => self.incomplete_cholesky(&a),
+            Preconditioner::Incomplete => self.incomplete_lu(&a),
+        };
+        self.built = Some(match incomplete {
+            Some(b) => b,
+            None => Built::Jacobi(JacobiPrecond::try_from_diagonal(&a.diagonal()).map_err(|e| SolveError::Singular(format!("{e:?}")))?),
+        });
         Ok(false)
     }
 
     fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
-        let precond = self.precond.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
-        let n = b.len();
-        let mat = a.faer();
-        // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
-        // uninitialised, so the zero guess is passed as `MaybeNonZero`.)
-        x.iter_mut().for_each(|v| *v = 0.0);
-        let out = MatMut::from_column_major_slice_mut(x, n, 1);
-        let rhs = MatRef::from_column_major_slice(b, n, 1);
-        let par = Par::Seq;
-        let (iterations, method) = if a.symmetric {
-            use faer::matrix_free::conjugate_gradient::*;
-            let params = CgParams {
-                initial_guess: InitialGuessStatus::MaybeNonZero,
-                abs_tolerance: 0.0,
-                rel_tolerance: self.rel_tol,
-                max_iters: self.max_iters,
-                ..Default::default()
-            };
-            let mut buf = MemBuffer::new(conjugate_gradient_scratch(precond, mat, 1, par));
-            match conjugate_gradient(out, precond, mat, rhs, params, |_| {}, par, MemStack::new(&mut buf)) {
-                Ok(info) => (info.iter_count, "cg+jacobi"),
-                Err(CgError::NoConvergence { rel_residual, .. }) => {
-                    return Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual });
-                }
-                Err(e) => return Err(SolveError::Singular(format!("{e:?}"))),
-            }
-        } else {
-            use faer::matrix_free::bicgstab::*;
-            let params = BicgParams {
-                initial_guess: InitialGuessStatus::MaybeNonZero,
-                abs_tolerance: 0.0,
-                rel_tolerance: self.rel_tol,
-                max_iters: self.max_iters,
-                ..Default::default()
-            };
-            let ident = IdentityPrecond { dim: n };
-            let mut buf = MemBuffer::new(bicgstab_scratch(&ident, precond, mat, 1, par));
-            match bicgstab(out, &ident, precond, mat, rhs, params, |_| {}, par, MemStack::new(&mut buf)) {
-                Ok(info) => (info.iter_count, "bicgstab+jacobi"),
-                Err(BicgError::NoConvergence { rel_residual, .. }) => {
-                    return Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual });
-                }
-            }
+        let built = self.built.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
+        let (iterations, method) = match built {
+            Built::Jacobi(p) if a.symmetric => (self.cg(a, p, b, x)?, "cg+jacobi"),
+            Built::Jacobi(p) => (self.bicgstab(a, p, b, x)?, "bicgstab+jacobi"),
+            Built::Ic(_, p) => (self.cg(a, p, b, x)?, "cg+ic0"),
+            Built::Ilu(_, p) => (self.bicgstab(a, p, b, x)?, "bicgstab+ilu0"),
         };
         if !x.iter().all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite);
@@ -351,58 +416,173 @@ impl LinearSolver for Iterative {
     }
 }
 
-/// Krylov first (at most `krylov_cap` iterations), the direct solver when that fails — and then
-/// for the next `direct_for` factorisations before trying Krylov again.
+impl Iterative {
+    /// Conjugate gradients from zero, preconditioned by `p` (symmetric positive definite).
+    fn cg(&self, a: &SystemMatrix<'_>, p: &impl faer::matrix_free::Precond<f64>, b: &[f64], x: &mut [f64]) -> Result<usize, SolveError> {
+        use faer::matrix_free::conjugate_gradient::*;
+        let n = b.len();
+        // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
+        // uninitialised, so the zero guess is passed as `MaybeNonZero`.)
+        x.iter_mut().for_each(|v| *v = 0.0);
+        let params = CgParams {
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            abs_tolerance: 0.0,
+            rel_tolerance: self.rel_tol,
+            max_iters: self.max_iters,
+            ..Default::default()
+        };
+        let mat = a.faer();
+        let mut buf = MemBuffer::new(conjugate_gradient_scratch(p, mat, 1, Par::Seq));
+        let out = MatMut::from_column_major_slice_mut(x, n, 1);
+        let rhs = MatRef::from_column_major_slice(b, n, 1);
+        match conjugate_gradient(out, p, mat, rhs, params, |_| {}, Par::Seq, MemStack::new(&mut buf)) {
+            Ok(info) => Ok(info.iter_count),
+            Err(CgError::NoConvergence { rel_residual, .. }) => {
+                Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual })
+            }
+            Err(e) => Err(SolveError::Singular(format!("{e:?}"))),
+        }
+    }
+
+    /// BiCGSTAB from zero, right-preconditioned by `p`.
+    fn bicgstab(
+        &self,
+        a: &SystemMatrix<'_>,
+        p: &impl faer::matrix_free::Precond<f64>,
+        b: &[f64],
+        x: &mut [f64],
+    ) -> Result<usize, SolveError> {
+        use faer::matrix_free::bicgstab::*;
+        let n = b.len();
+        x.iter_mut().for_each(|v| *v = 0.0);
+        let params = BicgParams {
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            abs_tolerance: 0.0,
+            rel_tolerance: self.rel_tol,
+            max_iters: self.max_iters,
+            ..Default::default()
+        };
+        let mat = a.faer();
+        let ident = IdentityPrecond { dim: n };
+        let mut buf = MemBuffer::new(bicgstab_scratch(&ident, p, mat, 1, Par::Seq));
+        let out = MatMut::from_column_major_slice_mut(x, n, 1);
+        let rhs = MatRef::from_column_major_slice(b, n, 1);
+        match bicgstab(out, &ident, p, mat, rhs, params, |_| {}, Par::Seq, MemStack::new(&mut buf)) {
+            Ok(info) => Ok(info.iter_count),
+            Err(BicgError::NoConvergence { rel_residual, .. }) => {
+                Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual })
+            }
+        }
+    }
+}
+
+/// Krylov with point Jacobi first (at most `jacobi_cap` iterations); where that fails, Krylov
+/// with the incomplete factorisation (at most `krylov_cap`), for the next `incomplete_for`
+/// factorisations before trying Jacobi again; where that fails too, the direct solver — for the
+/// next `direct_for` factorisations before trying Krylov again.
 pub struct Auto {
-    iterative: Iterative,
+    jacobi: Iterative,
+    incomplete: Iterative,
     direct: Direct,
     direct_left: usize,
-    direct_ready: bool,
+    /// Factorisations left to start with the incomplete factorisation.
+    incomplete_left: usize,
+    ready: Ready,
+    pub jacobi_cap: usize,
     pub krylov_cap: usize,
+    pub incomplete_for: usize,
     pub direct_for: usize,
+}
+
+/// Which of [`Auto`]'s solvers holds the factored matrix.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Ready {
+    Jacobi,
+    Incomplete,
+    Direct,
 }
 
 impl Default for Auto {
     fn default() -> Self {
         Self {
-            iterative: Iterative { max_iters: 150, ..Default::default() },
+            jacobi: Iterative { max_iters: 20, ..Iterative::with(Preconditioner::Jacobi) },
+            incomplete: Iterative { max_iters: 150, ..Iterative::with(Preconditioner::Incomplete) },
             direct: Direct::default(),
             direct_left: 0,
-            direct_ready: false,
+            incomplete_left: 0,
+            ready: Ready::Jacobi,
+            jacobi_cap: 20,
             krylov_cap: 150,
+            incomplete_for: 25,
             direct_for: 25,
         }
     }
 }
 
+impl Auto {
+    /// Krylov solves to the relative residual `rel_tol`.
+    pub fn with_tolerance(rel_tol: f64) -> Self {
+        let mut a = Self::default();
+        a.jacobi.rel_tol = rel_tol;
+        a.incomplete.rel_tol = rel_tol;
+        a
+    }
+
+    /// The direct solver for this matrix and the next `direct_for` factorisations.
+    fn fall_back(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64], spent: usize) -> Result<SolveStats, SolveError> {
+        self.direct.factor(a.clone())?;
+        self.ready = Ready::Direct;
+        self.direct_left = self.direct_for;
+        let mut s = self.direct.solve(a, b, x)?;
+        s.iterations += spent;
+        Ok(s)
+    }
+}
+
 impl LinearSolver for Auto {
     fn factor(&mut self, a: SystemMatrix<'_>) -> Result<bool, SolveError> {
-        self.direct_ready = false;
+        self.jacobi.max_iters = self.jacobi_cap;
+        self.incomplete.max_iters = self.krylov_cap;
         if self.direct_left > 0 {
             self.direct_left -= 1;
-            self.direct_ready = true;
+            self.ready = Ready::Direct;
             return self.direct.factor(a);
         }
-        self.iterative.max_iters = self.krylov_cap;
-        self.iterative.factor(a)
+        if self.incomplete_left > 0 {
+            self.incomplete_left -= 1;
+            self.ready = Ready::Incomplete;
+            return self.incomplete.factor(a);
+        }
+        self.ready = Ready::Jacobi;
+        self.jacobi.factor(a)
     }
 
     fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
-        if self.direct_ready {
-            return self.direct.solve(a, b, x);
-        }
-        match self.iterative.solve(a, b, x) {
-            Ok(s) => Ok(s),
-            Err(SolveError::NoConvergence { .. }) | Err(SolveError::Singular(_)) => {
-                self.direct.factor(a.clone())?;
-                self.direct_ready = true;
-                self.direct_left = self.direct_for;
-                let mut s = self.direct.solve(a, b, x)?;
-                s.iterations += self.krylov_cap;
-                Ok(s)
+        let mut spent = 0;
+        if self.ready == Ready::Jacobi {
+            match self.jacobi.solve(a, b, x) {
+                Ok(s) => return Ok(s),
+                Err(SolveError::NoConvergence { .. }) => {
+                    spent = self.jacobi_cap;
+                    self.incomplete.factor(a.clone())?;
+                    self.ready = Ready::Incomplete;
+                    self.incomplete_left = self.incomplete_for;
+                }
+                Err(SolveError::Singular(_)) => return self.fall_back(a, b, x, 0),
+                Err(e) => return Err(e),
             }
-            Err(e) => Err(e),
         }
+        if self.ready == Ready::Incomplete {
+            return match self.incomplete.solve(a, b, x) {
+                Ok(mut s) => {
+                    s.iterations += spent;
+                    Ok(s)
+                }
+                Err(SolveError::NoConvergence { .. }) | Err(SolveError::Singular(_)) => self.fall_back(a, b, x, spent + self.krylov_cap),
+                Err(e) => Err(e),
+            };
+        }
+        self.direct.solve(a, b, x)
     }
 
     fn name(&self) -> &'static str {
@@ -410,11 +590,12 @@ impl LinearSolver for Auto {
     }
 
     fn state(&self, generation: u64) -> SolverState {
-        SolverState { direct_left: self.direct_left as u64, ..self.direct.state(generation) }
+        SolverState { direct_left: self.direct_left as u64, incomplete_left: self.incomplete_left as u64, ..self.direct.state(generation) }
     }
 
     fn restore(&mut self, state: SolverState, generation: u64) {
         self.direct_left = state.direct_left as usize;
+        self.incomplete_left = state.incomplete_left as usize;
         self.direct.restore(state, generation);
     }
 }
@@ -470,9 +651,61 @@ mod tests {
         check(&mut Iterative::default(), false, 0.05);
         check(&mut Auto::default(), true, 0.0);
         check(&mut Auto::default(), false, 0.05);
+        check(&mut Iterative::with(Preconditioner::Incomplete), true, 0.0);
+        check(&mut Iterative::with(Preconditioner::Incomplete), false, 0.05);
         // A Krylov cap too small for the system: Auto must fall back to the direct solver.
-        let mut auto = Auto { krylov_cap: 2, ..Default::default() };
+        let mut auto = Auto { jacobi_cap: 2, krylov_cap: 2, ..Default::default() };
         check(&mut auto, true, 0.0);
+    }
+
+    #[test]
+    fn auto_turns_to_the_incomplete_factorisation_where_jacobi_is_slow_and_tries_jacobi_again_later() {
+        // A weakly shifted chain (a large step's stiffness, little inertia): Jacobi needs far more
+        // than 20 iterations; the incomplete factorisation of a chain is its exact LU (no fill).
+        let (p, v) = chain(200, 1e-3, 0.0);
+        let p = Arc::new(p);
+        let a = SystemMatrix { pattern: &p, values: &v, symmetric: true };
+        let b: Vec<f64> = (0..p.n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut x = vec![0.0; p.n];
+        let mut auto = Auto::with_tolerance(1e-10);
+        auto.factor(a.clone()).unwrap();
+        let s = auto.solve(&a, &b, &mut x).unwrap();
+        assert_eq!(s.method, "cg+ic0");
+        assert!(s.relative_residual < 1e-10, "{s:?}");
+        // The next `incomplete_for` factorisations start with it, then Jacobi is tried again:
+        // a strongly shifted chain (small Δt: the inertia dominates) is then Jacobi's again.
+        let (q, w) = chain(200, 10.0, 0.0);
+        let q = Arc::new(q);
+        let c = SystemMatrix { pattern: &q, values: &w, symmetric: true };
+        for k in 0..auto.incomplete_for {
+            assert_eq!(auto.state(p.generation).incomplete_left as usize, auto.incomplete_for - k);
+            auto.factor(c.clone()).unwrap();
+            assert_eq!(auto.solve(&c, &b, &mut x).unwrap().method, "cg+ic0");
+        }
+        auto.factor(c.clone()).unwrap();
+        assert_eq!(auto.solve(&c, &b, &mut x).unwrap().method, "cg+jacobi");
+    }
+
+    #[test]
+    fn an_incomplete_factorisation_that_breaks_down_leaves_point_jacobi() {
+        // IC(0) of an indefinite matrix meets a negative pivot: the solver keeps Jacobi (and CG
+        // then fails to converge, which Auto answers with the direct solver).
+        let (p, mut v) = chain(10, 0.1, 0.0);
+        v[p.diag[3] as usize] = -5.0;
+        let p = Arc::new(p);
+        let a = SystemMatrix { pattern: &p, values: &v, symmetric: true };
+        let b: Vec<f64> = (0..p.n).map(|i| i as f64).collect();
+        let mut x = vec![0.0; p.n];
+        let mut it = Iterative { max_iters: 3, ..Iterative::with(Preconditioner::Incomplete) };
+        it.factor(a.clone()).unwrap();
+        match it.solve(&a, &b, &mut x) {
+            Ok(s) => assert_eq!(s.method, "cg+jacobi"),
+            Err(e) => assert!(matches!(e, SolveError::NoConvergence { .. } | SolveError::Singular(_)), "{e}"),
+        }
+        let mut auto = Auto::with_tolerance(1e-10);
+        auto.factor(a.clone()).unwrap();
+        let s = auto.solve(&a, &b, &mut x).unwrap();
+        assert!(s.relative_residual < 1e-10, "{s:?}");
     }
 
     #[test]

@@ -176,7 +176,9 @@ fn write_sim(w: &mut W, s: &SimulationState) {
     w.u(sp.system_elements.len() as u64);
     sp.system_elements.iter().for_each(|&e| w.u(e as u64));
     w.u(sp.solver.direct_left);
-    w.u(sp.solver.not_positive_definite as u64);
+    // Bit 0: not positive definite; the bits above: Auto's incomplete factorisations left
+    // (checkpoints written before those existed hold bit 0 alone, and read the same).
+    w.u(sp.solver.not_positive_definite as u64 | sp.solver.incomplete_left << 1);
 }
 
 fn read_sim(r: &mut R) -> Result<SimulationState, String> {
@@ -197,7 +199,9 @@ fn read_sim(r: &mut R) -> Result<SimulationState, String> {
     let active_nodes = r.bytes()?.iter().map(|&b| b != 0).collect();
     let n = r.len(8)?;
     let system_elements = (0..n).map(|_| r.u().map(|e| e as u32)).collect::<Result<Vec<_>, _>>()?;
-    let solver = crate::linalg::SolverState { direct_left: r.u()?, not_positive_definite: r.u()? != 0 };
+    let direct_left = r.u()?;
+    let flags = r.u()?;
+    let solver = crate::linalg::SolverState { direct_left, not_positive_definite: flags & 1 != 0, incomplete_left: flags >> 1 };
     let stepper = StepperState { previous_internal, pressure, active_nodes, system_elements, solver };
     Ok(SimulationState { time, steps, dt, good_steps, stats, stepper })
 }
@@ -424,6 +428,7 @@ mod tests {
         sim.stepper.active_nodes = vec![false, true, true];
         sim.stepper.system_elements = vec![0, 4];
         sim.stepper.solver.direct_left = 7;
+        sim.stepper.solver.incomplete_left = 11;
         let progress = Progress { next_snapshot: 9, quiet: 1, rest_time: None, ..Default::default() };
         Checkpoint { fingerprint: 42, sim, progress, particles, output_state: "{}".into() }
     }

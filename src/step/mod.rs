@@ -350,7 +350,7 @@ impl<const D: usize> Stepper<D> {
             located: Located::default(),
             nodal: NodalFields::default(),
             system: None,
-            solver: make_solver(settings.linear_solver),
+            solver: make_solver(settings.linear_solver, settings.preconditioner),
             buffers: AssemblyBuffers::default(),
             work: NewtonWork::default(),
             du: Vec::new(),

@@ -1,6 +1,6 @@
 //! Parameters of the implicit step, with the defaults a case file gets when it is silent.
 
-use crate::linalg::LinearSolverKind;
+use crate::linalg::{LinearSolverKind, Preconditioner};
 
 /// The two formulations of the seed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -74,6 +74,8 @@ pub struct StepSettings {
     pub stabilization: f64,
     pub ppp: PppIntegration,
     pub linear_solver: LinearSolverKind,
+    /// What preconditions the Krylov solves (iterative and auto solvers).
+    pub preconditioner: Preconditioner,
     /// Reuse the factored tangent while Newton converges fast (see [`super::newton`]).
     pub reuse_tangent: bool,
     pub transfer: Transfer,
@@ -100,6 +102,7 @@ impl Default for StepSettings {
             stabilization: 1.0,
             ppp: PppIntegration::Element,
             linear_solver: LinearSolverKind::Auto,
+            preconditioner: Preconditioner::Jacobi,
             reuse_tangent: true,
             transfer: Transfer::Flip,
             pic_fraction: 0.0,
