@@ -47,7 +47,9 @@
 //! Line search: a Newton step that does not lower the residual norm (a Drucker-Prager point
 //! switching regime, say) is halved, up to [`MAX_BACKTRACKS`] times, before it is accepted. This
 //! breaks the cycles that iterates otherwise fall into around the kinks of the plastic
-//! response, at the cost of one residual evaluation per halving. The residual norm is a poor
+//! response, at the cost of one residual evaluation per halving: the trials are assembled
+//! without their tangent, and the accepted one once more with it (on the seed wall column to
+//! rest, 431 of 2,015 assemblies had been rejected trials, each with its tangent). The residual norm is a poor
 //! judge where the stiffnesses differ widely: in a slender body a bending step leaves a large
 //! residual in the stiff axial direction that the next iteration removes at once (a quasi-static
 //! cantilever: |r| 3.6 → 85 → 3e-3 → 7e-10), and halving such steps took 29 iterations instead
@@ -205,6 +207,9 @@ pub fn solve<const D: usize>(
     let mut slope0 = 0.0f64;
     let mut it = 0;
     let mut tangent = true;
+    // Whether the current iterate's solve needs its tangent (false while the tangent is reused):
+    // a line-search trial is assembled without it and, once accepted, again with it.
+    let mut want_tangent = true;
     let mut applied = 1.0;
     let mut backtracks = 0;
     let mut last_correction = f64::INFINITY;
@@ -222,6 +227,7 @@ pub fn solve<const D: usize>(
                 applied = next;
                 backtracks += 1;
                 rep.backtracks += 1;
+                tangent = false;
                 continue;
             }
             let x = inp.asm.particles.x[e.particle];
@@ -310,12 +316,19 @@ pub fn solve<const D: usize>(
             applied = next;
             backtracks += 1;
             rep.backtracks += 1;
+            tangent = false;
+            continue;
+        }
+        if want_tangent && !tangent && !converged {
+            // An accepted line-search trial: assemble it again, with its tangent.
+            tangent = true;
             continue;
         }
         if !tangent && !converged && res > REUSE_RATIO * prev && res.is_finite() {
             // Reuse is not paying off: assemble this iterate again with its tangent.
             reuse = false;
             tangent = true;
+            want_tangent = true;
             continue;
         }
         let rel = res / scale.max(f64::MIN_POSITIVE);
@@ -386,6 +399,7 @@ pub fn solve<const D: usize>(
         rep.solve_s += t1.elapsed().as_secs_f64();
         it += 1;
         tangent = !reuse;
+        want_tangent = tangent;
     }
     Err(StepError::NotConverged { iterations: s.max_iterations, residual: *rep.residuals.last().unwrap_or(&f64::NAN) })
 }
