@@ -181,8 +181,9 @@ impl MuI {
         let dpi = if st.mixed { dpi_h } else { k * d.dtheta };
         let ds = match st.regime {
             Regime::Plastic => {
-                let ddg = (ddot(&st.n, &d.ds) - 2.0 * st.dgamma * d.dmu_bar + st.dg_dpi * dpi) / st.denom;
-                radial_return_derivative(st.n, st.s_tr_norm, st.trial.mu_bar, st.dgamma, d, ddg)
+                let nds = ddot(&st.n, &d.ds);
+                let ddg = (nds - 2.0 * st.dgamma * d.dmu_bar + st.dg_dpi * dpi) / st.denom;
+                radial_return_derivative(st.n, st.s_tr_norm, st.trial.mu_bar, st.dgamma, d, nds, ddg)
             }
             Regime::Apex => Mat3::zeros(),
             _ => d.ds,

@@ -81,7 +81,7 @@ impl NeoHookean {
 
     /// Derivative along the basis direction l = e_k ⊗ e_l, in closed form:
     /// δb̄ has row k = b̄'s row l, plus column k = b̄'s column l, minus ⅔ δ_kl b̄.
-    #[inline]
+    #[inline(always)]
     pub fn trial_derivative_basis(&self, t: &ElasticTrial, k: usize, l: usize) -> ElasticTrialDerivative {
         let b = &t.bbar;
         let dkl = if k == l { 1.0 } else { 0.0 };

@@ -158,6 +158,7 @@ impl Cone<'_> {
 
     /// Directional derivative (δs, δπ_law) from the trial's derivative `d` along some direction
     /// and, for the mixed form, δπ_h.
+    #[inline(always)]
     pub fn linearise(&self, st: &ReturnState, d: &ElasticTrialDerivative, dpi_h: f64) -> (Mat3, f64) {
         let k = self.elastic.bulk;
         let dpi = if st.mixed { dpi_h } else { k * d.dtheta };
@@ -167,7 +168,7 @@ impl Cone<'_> {
             Branch::Cone => {
                 let nds = ddot(&st.n, &d.ds);
                 let ddg = (nds + SQRT3 * self.yield_criterion.mu * dpi - 2.0 * st.dgamma * d.dmu_bar) / st.denom;
-                (radial_return_derivative(st.n, st.s_tr_norm, mu_bar, st.dgamma, d, ddg), ddg)
+                (radial_return_derivative(st.n, st.s_tr_norm, mu_bar, st.dgamma, d, nds, ddg), ddg)
             }
             Branch::Apex => {
                 let nds = ddot(&st.n, &d.ds);
@@ -201,12 +202,22 @@ pub fn elastic_state(elastic: &NeoHookean, s: &Mat3, theta: f64) -> Mat3 {
     bbar * (2.0 / 3.0 * theta).exp()
 }
 
-/// δs of a radial return s = s_tr − 2 μ̄ Δγ n along a direction with trial derivative `d` and
-/// plastic-multiplier change δΔγ: δs_tr − 2 (δμ̄ Δγ + μ̄ δΔγ) n − 2 μ̄ Δγ δn, where
-/// δn = (δs_tr − (n:δs_tr) n)/‖s_tr‖.
-pub fn radial_return_derivative(n: Mat3, s_tr_norm: f64, mu_bar: f64, dgamma: f64, d: &ElasticTrialDerivative, ddgamma: f64) -> Mat3 {
-    let dn = (d.ds - n * ddot(&n, &d.ds)) / s_tr_norm;
-    d.ds - n * (2.0 * (d.dmu_bar * dgamma + mu_bar * ddgamma)) - dn * (2.0 * mu_bar * dgamma)
+/// δs of a radial return s = s_tr − 2 μ̄ Δγ n along a direction with trial derivative `d`
+/// (and n:δs_tr = `nds`) and plastic-multiplier change δΔγ: δs_tr − 2 (δμ̄ Δγ + μ̄ δΔγ) n −
+/// 2 μ̄ Δγ δn, where δn = (δs_tr − (n:δs_tr) n)/‖s_tr‖ — gathered as
+/// a δs_tr + c n with a = 1 − 2 μ̄ Δγ/‖s_tr‖, c = 2 μ̄ Δγ (n:δs_tr)/‖s_tr‖ − 2 (δμ̄ Δγ + μ̄ δΔγ).
+#[inline(always)]
+pub fn radial_return_derivative(
+    n: Mat3,
+    s_tr_norm: f64,
+    mu_bar: f64,
+    dgamma: f64,
+    d: &ElasticTrialDerivative,
+    nds: f64,
+    ddgamma: f64,
+) -> Mat3 {
+    let shrink = 2.0 * mu_bar * dgamma / s_tr_norm;
+    d.ds * (1.0 - shrink) + n * (shrink * nds - 2.0 * (d.dmu_bar * dgamma + mu_bar * ddgamma))
 }
 
 /// x such that det(ŝ + x I) = 1 for a deviatoric ŝ: x³ − ½‖ŝ‖² x + det ŝ − 1 = 0, by Newton
