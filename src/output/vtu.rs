@@ -130,16 +130,9 @@ struct Field {
     values: Values,
 }
 
-/// Write an unstructured grid to `path`: its points, cells (connectivity, offsets, VTK cell
-/// types) and point fields, with the simulated `time` as its `TimeValue`.
-fn write(
-    path: &Path,
-    points: Values,
-    cells: (Vec<u64>, Vec<u64>, Vec<u8>),
-    fields: &[Field],
-    time: Option<f64>,
-    c: Compression,
-) -> std::io::Result<()> {
+/// An unstructured grid's file, to be compressed: its points, cells (connectivity, offsets, VTK
+/// cell types) and point fields, with the simulated `time` as its `TimeValue`.
+fn unstructured(points: Values, cells: (Vec<u64>, Vec<u64>, Vec<u8>), fields: &[Field], time: Option<f64>, c: Compression) -> AppendedFile {
     let (connectivity, offsets, types) = cells;
     let mut f = AppendedFile::new("UnstructuredGrid", c);
     f.text("<UnstructuredGrid>");
@@ -172,11 +165,21 @@ fn write(
     f.array("offsets", 1, &Values::U64(offsets));
     f.array("types", 1, &Values::U8(types));
     f.text("</Cells></Piece></UnstructuredGrid>");
-    write_atomic(path, &f.finish()?)
+    f
+}
+
+/// Compress `file` and write it to `path` (atomically: a crash leaves the old file or none).
+pub fn write_file(path: &Path, file: AppendedFile) -> std::io::Result<()> {
+    write_atomic(path, &file.finish()?)
 }
 
 /// Write the particles of `p` at simulated `time` to `path`.
 pub fn write_particles<const D: usize>(path: &Path, p: &Particles<D>, time: f64, format: &SnapshotFormat) -> std::io::Result<()> {
+    write_file(path, particles_file(p, time, format))
+}
+
+/// The file of the particles of `p` at simulated `time`, to be compressed and written.
+pub fn particles_file<const D: usize>(p: &Particles<D>, time: f64, format: &SnapshotFormat) -> AppendedFile {
     let n = p.len();
     let fl = |v: Vec<f64>| floats(v, format.precision);
     let ids = |v: &[u16]| Values::I32(v.iter().map(|&m| m as i32).collect());
@@ -203,7 +206,7 @@ pub fn write_particles<const D: usize>(path: &Path, p: &Particles<D>, time: f64,
         .collect();
     // One vertex cell (VTK type 1) per point.
     let cells = ((0..n as u64).collect(), (1..=n as u64).collect(), vec![1u8; n]);
-    write(path, fl(vec3(&p.x)), cells, &fields, Some(time), format.compression)
+    unstructured(fl(vec3(&p.x)), cells, &fields, Some(time), format.compression)
 }
 
 /// Nodal fields of a grid snapshot.
@@ -223,6 +226,11 @@ pub fn write_grid<const D: usize>(
     snapshot: Option<(f64, GridFields<'_, D>)>,
     format: &SnapshotFormat,
 ) -> std::io::Result<()> {
+    write_file(path, grid_file(model, snapshot, format))
+}
+
+/// The grid's file (see [`write_grid`]), to be compressed and written.
+pub fn grid_file<const D: usize>(model: &Model<D>, snapshot: Option<(f64, GridFields<'_, D>)>, format: &SnapshotFormat) -> AppendedFile {
     let mesh = &model.mesh;
     let nn = mesh.kind.nodes() as u64;
     let ne = mesh.n_elements() as u64;
@@ -265,7 +273,7 @@ pub fn write_grid<const D: usize>(
             }
         }
     }
-    write(path, fl(vec3(&mesh.nodes)), cells, &fields, time, format.compression)
+    unstructured(fl(vec3(&mesh.nodes)), cells, &fields, time, format.compression)
 }
 
 /// A PVD collection: (time, file name relative to the PVD).
