@@ -352,9 +352,8 @@ impl Iterative {
             Some((g, f)) if g == generation => f,
             _ => Ic0::new_with_symbolic(SymbolicIc0::try_new(mat.symbolic()).ok()?),
         };
-        let ok = f.refactorize(mat).is_ok();
-        let pivots_positive = ok && f.l_view().val().iter().all(|v| v.is_finite());
-        if pivots_positive {
+        let ok = f.refactorize(mat).is_ok() && f.l_view().val().iter().all(|v| v.is_finite());
+        if ok {
             Some(Built::Ic(generation, f))
         } else {
             self.ic = Some((generation, f));
@@ -398,10 +397,10 @@ impl LinearSolver for Iterative {
     fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
         let built = self.built.as_ref().ok_or_else(|| SolveError::Singular("no matrix factored".into()))?;
         let (iterations, method) = match built {
-            Built::Jacobi(p) if a.symmetric => (self.cg(a, p, b, x)?, "cg+jacobi"),
-            Built::Jacobi(p) => (self.bicgstab(a, p, b, x)?, "bicgstab+jacobi"),
-            Built::Ic(_, p) => (self.cg(a, p, b, x)?, "cg+ic0"),
-            Built::Ilu(_, p) => (self.bicgstab(a, p, b, x)?, "bicgstab+ilu0"),
+            Built::Jacobi(p) if a.symmetric => (self.krylov(a, p, b, x, true)?, "cg+jacobi"),
+            Built::Jacobi(p) => (self.krylov(a, p, b, x, false)?, "bicgstab+jacobi"),
+            Built::Ic(_, p) => (self.krylov(a, p, b, x, true)?, "cg+ic0"),
+            Built::Ilu(_, p) => (self.krylov(a, p, b, x, false)?, "bicgstab+ilu0"),
         };
         if !x.iter().all(|v| v.is_finite()) {
             return Err(SolveError::NonFinite);
@@ -417,61 +416,41 @@ impl LinearSolver for Iterative {
 }
 
 impl Iterative {
-    /// Conjugate gradients from zero, preconditioned by `p` (symmetric positive definite).
-    fn cg(&self, a: &SystemMatrix<'_>, p: &impl faer::matrix_free::Precond<f64>, b: &[f64], x: &mut [f64]) -> Result<usize, SolveError> {
-        use faer::matrix_free::conjugate_gradient::*;
-        let n = b.len();
-        // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
-        // uninitialised, so the zero guess is passed as `MaybeNonZero`.)
-        x.iter_mut().for_each(|v| *v = 0.0);
-        let params = CgParams {
-            initial_guess: InitialGuessStatus::MaybeNonZero,
-            abs_tolerance: 0.0,
-            rel_tolerance: self.rel_tol,
-            max_iters: self.max_iters,
-            ..Default::default()
-        };
-        let mat = a.faer();
-        let mut buf = MemBuffer::new(conjugate_gradient_scratch(p, mat, 1, Par::Seq));
-        let out = MatMut::from_column_major_slice_mut(x, n, 1);
-        let rhs = MatRef::from_column_major_slice(b, n, 1);
-        match conjugate_gradient(out, p, mat, rhs, params, |_| {}, Par::Seq, MemStack::new(&mut buf)) {
-            Ok(info) => Ok(info.iter_count),
-            Err(CgError::NoConvergence { rel_residual, .. }) => {
-                Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual })
-            }
-            Err(e) => Err(SolveError::Singular(format!("{e:?}"))),
-        }
-    }
-
-    /// BiCGSTAB from zero, right-preconditioned by `p`.
-    fn bicgstab(
+    /// Conjugate gradients (`cg`: `p` symmetric positive definite) or BiCGSTAB (right-
+    /// preconditioned by `p`) from zero; the iterations taken.
+    fn krylov(
         &self,
         a: &SystemMatrix<'_>,
         p: &impl faer::matrix_free::Precond<f64>,
         b: &[f64],
         x: &mut [f64],
+        cg: bool,
     ) -> Result<usize, SolveError> {
-        use faer::matrix_free::bicgstab::*;
+        use faer::matrix_free::{bicgstab::*, conjugate_gradient::*};
         let n = b.len();
+        // Start from zero. (faer 0.24's CG with `InitialGuessStatus::Zero` leaves its residual
+        // uninitialised, so the zero guess is passed as `MaybeNonZero`.)
         x.iter_mut().for_each(|v| *v = 0.0);
-        let params = BicgParams {
-            initial_guess: InitialGuessStatus::MaybeNonZero,
-            abs_tolerance: 0.0,
-            rel_tolerance: self.rel_tol,
-            max_iters: self.max_iters,
-            ..Default::default()
-        };
+        let (guess, tol, max_iters) = (InitialGuessStatus::MaybeNonZero, self.rel_tol, self.max_iters);
         let mat = a.faer();
-        let ident = IdentityPrecond { dim: n };
-        let mut buf = MemBuffer::new(bicgstab_scratch(&ident, p, mat, 1, Par::Seq));
         let out = MatMut::from_column_major_slice_mut(x, n, 1);
         let rhs = MatRef::from_column_major_slice(b, n, 1);
+        let failed = |residual| SolveError::NoConvergence { iterations: max_iters, residual };
+        if cg {
+            let params = CgParams { initial_guess: guess, abs_tolerance: 0.0, rel_tolerance: tol, max_iters, ..Default::default() };
+            let mut buf = MemBuffer::new(conjugate_gradient_scratch(p, mat, 1, Par::Seq));
+            return match conjugate_gradient(out, p, mat, rhs, params, |_| {}, Par::Seq, MemStack::new(&mut buf)) {
+                Ok(info) => Ok(info.iter_count),
+                Err(CgError::NoConvergence { rel_residual, .. }) => Err(failed(rel_residual)),
+                Err(e) => Err(SolveError::Singular(format!("{e:?}"))),
+            };
+        }
+        let params = BicgParams { initial_guess: guess, abs_tolerance: 0.0, rel_tolerance: tol, max_iters, ..Default::default() };
+        let ident = IdentityPrecond { dim: n };
+        let mut buf = MemBuffer::new(bicgstab_scratch(&ident, p, mat, 1, Par::Seq));
         match bicgstab(out, &ident, p, mat, rhs, params, |_| {}, Par::Seq, MemStack::new(&mut buf)) {
             Ok(info) => Ok(info.iter_count),
-            Err(BicgError::NoConvergence { rel_residual, .. }) => {
-                Err(SolveError::NoConvergence { iterations: self.max_iters, residual: rel_residual })
-            }
+            Err(BicgError::NoConvergence { rel_residual, .. }) => Err(failed(rel_residual)),
         }
     }
 }
@@ -548,13 +527,20 @@ impl LinearSolver for Auto {
             self.ready = Ready::Direct;
             return self.direct.factor(a);
         }
-        if self.incomplete_left > 0 {
+        let prepared = if self.incomplete_left > 0 {
             self.incomplete_left -= 1;
             self.ready = Ready::Incomplete;
-            return self.incomplete.factor(a);
+            self.incomplete.factor(a.clone())
+        } else {
+            self.ready = Ready::Jacobi;
+            self.jacobi.factor(a.clone())
+        };
+        if prepared.is_err() {
+            // No preconditioner (a zero diagonal): the direct solver for this matrix.
+            self.ready = Ready::Direct;
+            return self.direct.factor(a);
         }
-        self.ready = Ready::Jacobi;
-        self.jacobi.factor(a)
+        prepared
     }
 
     fn solve(&mut self, a: &SystemMatrix<'_>, b: &[f64], x: &mut [f64]) -> Result<SolveStats, SolveError> {
@@ -564,7 +550,9 @@ impl LinearSolver for Auto {
                 Ok(s) => return Ok(s),
                 Err(SolveError::NoConvergence { .. }) => {
                     spent = self.jacobi_cap;
-                    self.incomplete.factor(a.clone())?;
+                    if self.incomplete.factor(a.clone()).is_err() {
+                        return self.fall_back(a, b, x, spent);
+                    }
                     self.ready = Ready::Incomplete;
                     self.incomplete_left = self.incomplete_for;
                 }

@@ -1,13 +1,13 @@
 //! How VTU arrays are stored: compressed, in the file's raw appended section.
 //!
 //! [`AppendedFile`] writes the VTK XML document with each array in an `<AppendedData
-//! encoding="raw">` section, compressed in VTK's block layout: at the array's offset, the header [number of blocks, block size, size of
-//! the last block (0: full), compressed size of each block] as u64, then the compressed blocks.
-//! That is what VTK's own writer does by default (`SetDataModeToAppended`, raw encoding), and it
-//! skips base64's third more bytes. (vtkio writes every array inline, base64 of the
-//! uncompressed bytes, and its compressing path feeds the compressor one value at a time, 0.3 s
-//! per MB; talus once had it write inline and moved the arrays afterwards, which took half of a
-//! snapshot's time.) Two compressors, as VTK names them:
+//! encoding="raw">` section, compressed in VTK's block layout: at the array's offset, the header
+//! [number of blocks, block size, size of the last block (0: full), compressed size of each block]
+//! as u64, then the compressed blocks. That is what VTK's own writer does by default
+//! (`SetDataModeToAppended`, raw encoding), and it skips base64's third more bytes. (vtkio writes
+//! every array inline, base64 of the uncompressed bytes, and its compressing path feeds the
+//! compressor one value at a time, 0.3 s per MB; talus once had it write inline and moved the
+//! arrays afterwards, which took half of a snapshot's time.) Two compressors, as VTK names them:
 //!
 //! - `vtkZLibDataCompressor` (the default): zlib at level 1 in VTK's 32 KiB blocks, read by
 //!   every ParaView ≥ 5.0. On a snapshot of the seed wall column in flow (22,800 points, all

@@ -46,19 +46,19 @@
 //!
 //! Line search: a Newton step that does not lower the residual norm (a Drucker-Prager point
 //! switching regime, say) is halved, up to [`MAX_BACKTRACKS`] times, before it is accepted. This
-//! breaks the cycles that iterates otherwise fall into around the kinks of the plastic
-//! response, at the cost of one residual evaluation per halving: the trials are assembled
-//! without their tangent, and the accepted one once more with it (on the seed wall column to
-//! rest, 431 of 2,015 assemblies had been rejected trials, each with its tangent). The residual norm is a poor
-//! judge where the stiffnesses differ widely: in a slender body a bending step leaves a large
-//! residual in the stiff axial direction that the next iteration removes at once (a quasi-static
-//! cantilever: |r| 3.6 → 85 → 3e-3 → 7e-10), and halving such steps took 29 iterations instead
-//! of 9. So in the irreducible formulation, whose equations are the stationarity of the step's
-//! potential Π (r = ∂Π/∂Δu), a step is also accepted when it is a good step along its own
-//! direction: |δ·r(x + αδ)| ≤ [`ENERGY_RATIO`] |δ·r(x)| (the slope of Π along δ has fallen,
-//! the usual energy criterion of FE line searches). The mixed formulation's equations are a
-//! saddle point, where δ·r is no such slope: measured, the criterion there raised the step cuts
-//! of the seed wall case from 1 to 61 at Δt = 1e-3 s, so it keeps the residual test alone.
+//! breaks the cycles that iterates otherwise fall into around the kinks of the plastic response, at
+//! the cost of one residual evaluation per halving: the trials are assembled without their tangent,
+//! and the accepted one once more with it (on the seed wall column to rest, 431 of 2,015 assemblies
+//! had been rejected trials, each with its tangent). The residual norm is a poor judge where the
+//! stiffnesses differ widely: in a slender body a bending step leaves a large residual in the stiff
+//! axial direction that the next iteration removes at once (a quasi-static cantilever: |r| 3.6 → 85
+//! → 3e-3 → 7e-10), and halving such steps took 29 iterations instead of 9. So in the irreducible
+//! formulation, whose equations are the stationarity of the step's potential Π (r = ∂Π/∂Δu), a step
+//! is also accepted when it is a good step along its own direction: |δ·r(x + αδ)| ≤
+//! [`ENERGY_RATIO`] |δ·r(x)| (the slope of Π along δ has fallen, the usual energy criterion of FE
+//! line searches). The mixed formulation's equations are a saddle point, where δ·r is no such
+//! slope: measured, the criterion there raised the step cuts of the seed wall case from 1 to 61 at
+//! Δt = 1e-3 s, so it keeps the residual test alone.
 
 use super::StepError;
 use super::assemble::{AssemblyBuffers, AssemblyInput, assemble};
