@@ -346,36 +346,38 @@ impl Iterative {
 
     /// IC(0) of a symmetric matrix, refactored in place while the pattern stays.
     fn incomplete_cholesky(&mut self, a: &SystemMatrix<'_>) -> Option<Built> {
-        let generation = a.pattern.generation;
         let mat = a.faer();
-        let mut f = match self.ic.take() {
-            Some((g, f)) if g == generation => f,
-            _ => Ic0::new_with_symbolic(SymbolicIc0::try_new(mat.symbolic()).ok()?),
-        };
-        let ok = f.refactorize(mat).is_ok() && f.l_view().val().iter().all(|v| v.is_finite());
-        if ok {
-            Some(Built::Ic(generation, f))
-        } else {
-            self.ic = Some((generation, f));
-            None
-        }
+        let made = || SymbolicIc0::try_new(mat.symbolic()).ok().map(Ic0::new_with_symbolic);
+        let factored = |f: &mut Ic0<u32, f64>| f.refactorize(mat).is_ok() && f.l_view().val().iter().all(|v| v.is_finite());
+        refactored(&mut self.ic, a.pattern.generation, made, factored).map(|(g, f)| Built::Ic(g, f))
     }
 
     /// ILU(0), refactored in place while the pattern stays.
     fn incomplete_lu(&mut self, a: &SystemMatrix<'_>) -> Option<Built> {
-        let generation = a.pattern.generation;
         let mat = a.faer();
-        let mut f = match self.ilu.take() {
-            Some((g, f)) if g == generation => f,
-            _ => Ilu0::new_with_symbolic(SymbolicIlu0::try_new(mat.symbolic()).ok()?),
-        };
-        let ok = f.refactorize(mat).is_ok() && f.u_view().val().iter().all(|v| v.is_finite());
-        if ok {
-            Some(Built::Ilu(generation, f))
-        } else {
-            self.ilu = Some((generation, f));
-            None
-        }
+        let made = || SymbolicIlu0::try_new(mat.symbolic()).ok().map(Ilu0::new_with_symbolic);
+        let factored = |f: &mut Ilu0<u32, f64>| f.refactorize(mat).is_ok() && f.u_view().val().iter().all(|v| v.is_finite());
+        refactored(&mut self.ilu, a.pattern.generation, made, factored).map(|(g, f)| Built::Ilu(g, f))
+    }
+}
+
+/// The factors kept in `slot` if they are of pattern `generation`, else newly `made`, refactored
+/// by `factored`; None (and the factors kept in `slot`) where that broke down.
+fn refactored<F>(
+    slot: &mut Option<(u64, F)>,
+    generation: u64,
+    made: impl FnOnce() -> Option<F>,
+    factored: impl FnOnce(&mut F) -> bool,
+) -> Option<(u64, F)> {
+    let mut f = match slot.take() {
+        Some((g, f)) if g == generation => f,
+        _ => made()?,
+    };
+    if factored(&mut f) {
+        Some((generation, f))
+    } else {
+        *slot = Some((generation, f));
+        None
     }
 }
 
