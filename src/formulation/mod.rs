@@ -147,30 +147,23 @@ pub fn add_displacement_block<const D: usize>(
     dtau: &crate::math::tensor::Tangent<D>,
 ) {
     let nd = local.ndof;
-    // w[a][k][l] = A_·jkl g_a,j (a D-vector over i)
-    let mut w = [[[[0.0; D]; D]; D]; MAX_NODES];
+    // τ ∇_x N_b for each node b (only the element's nodes are formed: a zeroed array of the
+    // largest element's nodes would cost more than the point's block in 3D).
+    let tg: [[f64; D]; MAX_NODES] = std::array::from_fn(|b| if b < nn { contract(tau, &kin.grad[b]) } else { [0.0; D] });
     for a in 0..nn {
-        let g = kin.grad[a];
-        for k in 0..D {
-            for l in 0..D {
-                w[a][k][l] = contract(&dtau.d[k][l], &g);
-            }
-        }
-    }
-    for b in 0..nn {
-        let gb = kin.grad[b];
-        // τ ∇_x N_b
-        let tg = contract(tau, &gb);
-        for a in 0..nn {
-            let ga = kin.grad[a];
+        let ga = kin.grad[a];
+        // w[k][l] = A_·jkl g_a,j (a D-vector over i)
+        let w: [[[f64; D]; D]; D] = std::array::from_fn(|k| std::array::from_fn(|l| contract(&dtau.d[k][l], &ga)));
+        for b in 0..nn {
+            let gb = kin.grad[b];
             for i in 0..D {
                 let row = (a * ndn + i) * nd + b * ndn;
                 for k in 0..D {
-                    let mut mat = w[a][k][0][i] * gb[0];
+                    let mut mat = w[k][0][i] * gb[0];
                     for l in 1..D {
-                        mat += w[a][k][l][i] * gb[l];
+                        mat += w[k][l][i] * gb[l];
                     }
-                    local.k[row + k] += v0 * (mat - tg[i] * ga[k]);
+                    local.k[row + k] += v0 * (mat - tg[b][i] * ga[k]);
                 }
             }
         }
