@@ -36,6 +36,11 @@
 //! Newton iterations from 1,828 to 1,193 (runout +0.5%, deposit edge +0.8%, height +0.2%
 //! against the Δt = 1e-5 s answer). With a fixed Δt only the residual test applies.
 //!
+//! A step whose residual stalls — not halved in [`STALL_WINDOW`] iterations after the first
+//! [`STALL_FROM`], the signature of points cycling between regimes — is given back at once
+//! where the step is error-controlled, to be retried smaller, rather than after its whole
+//! iteration budget ([`stalled`]).
+//!
 //! Tangent reuse (`adaptive`, the default): the tangent is assembled and factored at the first
 //! iterate; later iterates assemble only the residual and keep that factorisation as long as each
 //! iteration cuts the residual by at least [`REUSE_RATIO`]. When one does not, the same iterate is
@@ -85,6 +90,14 @@ pub const MAX_BACKTRACKS: usize = 4;
 /// A step is also accepted when it cuts the potential's slope along it, |δ·r(x + δ)|, to this
 /// share of |δ·r(x)| (irreducible formulation only).
 pub const ENERGY_RATIO: f64 = 0.5;
+
+/// A solve whose residual has not halved over this many iterations has stalled (see
+/// [`stalled`]).
+pub const STALL_WINDOW: usize = 5;
+
+/// Iterations before the stall test applies: the first ones of a large step may rise and fall
+/// as points change regime.
+pub const STALL_FROM: usize = 8;
 
 /// Free equation → (node, component); component D is the pressure.
 pub type Equation = (u32, u8);
@@ -356,6 +369,17 @@ pub fn solve<const D: usize>(
         if it == s.max_iterations {
             break;
         }
+        if inp.error_tolerance.is_some() && it >= STALL_FROM && stalled(&rep.residuals) {
+            // Cycling between regimes (a few points between the cone and its apex, say): the
+            // remaining iterations would not converge either; give the step back now, to the
+            // error-controlled step size, which retries it smaller. (A step the user fixed keeps
+            // its whole iteration budget: a quasi-static load step may rise for many iterations
+            // before it converges — Cook's membrane, the spinning disc's first steps.)
+            if s.verbose {
+                eprintln!("    newton {it:2}: the residual has not halved in {STALL_WINDOW} iterations: stalled");
+            }
+            return Err(StepError::NotConverged { iterations: it, residual: rel });
+        }
         prev = res;
         let full_step = applied == 1.0;
         applied = 1.0;
@@ -402,6 +426,23 @@ pub fn solve<const D: usize>(
         want_tangent = tangent;
     }
     Err(StepError::NotConverged { iterations: s.max_iterations, residual: *rep.residuals.last().unwrap_or(&f64::NAN) })
+}
+
+/// Whether the relative residuals of the iterates so far have stalled: none of the last
+/// [`STALL_WINDOW`] lies below half the one before them. A converging Newton iteration halves
+/// its residual in one or two iterations (quadratically near the solution, or at the contraction
+/// of a reused tangent, ≤ [`REUSE_RATIO`]); one that cycles among the kinks of the plastic
+/// response does not in five: on the seed wall column's failed steps |r|/F wandered between
+/// 2e-2 and 5e-2 for 17 iterations, with 10–20 points moving between the cone and the apex each
+/// time. Stopping there cuts the step 12 iterations sooner, as it would have been cut anyway.
+/// Applied only where the step is error-controlled.
+fn stalled(residuals: &[f64]) -> bool {
+    let n = residuals.len();
+    if n < STALL_WINDOW + 1 {
+        return false;
+    }
+    let before = residuals[n - 1 - STALL_WINDOW];
+    residuals[n - STALL_WINDOW..].iter().all(|&r| !(r < 0.5 * before))
 }
 
 /// The weighted root mean square over the nodes that carry mass of the correction `delta`, each
@@ -655,4 +696,23 @@ fn add_friction<const D: usize>(
         }
     }
     res2.max(0.0)
+}
+
+#[cfg(test)]
+mod stall_tests {
+    use super::*;
+
+    #[test]
+    fn a_cycling_residual_stalls_and_a_converging_one_does_not() {
+        // The seed wall column's failed step 61 (|r|/F from its iterations 3–11), a linear rate of
+        // 0.85 (halving in 4.3 iterations: not stalled), and one that rose before falling.
+        let cycling = [4.4e-2, 2.2e-2, 4.5e-2, 2.9e-2, 4.3e-2, 2.9e-2, 5.4e-2, 4.0e-2, 4.1e-2];
+        assert!(stalled(&cycling));
+        let linear: Vec<f64> = (0..12).map(|k| 0.85f64.powi(k)).collect();
+        assert!(!stalled(&linear));
+        let rising_then_falling = [1.0, 2.0, 3.0, 2.5, 2.0, 1.5, 0.4];
+        assert!(!stalled(&rising_then_falling));
+        assert!(!stalled(&cycling[..STALL_WINDOW]), "too few iterates to judge");
+        assert!(stalled(&[1.0, f64::NAN, 1.0, 1.0, 1.0, 1.0]), "NaN is no progress");
+    }
 }
