@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Run a case written by scripts/kratos_case_3d.py with Kratos MPM and record what
-scripts/kratos_speed_3d.sh reads: steps.csv (per step: time, T, wall seconds, Newton iterations),
+`scripts/kratos_speed.sh 3d` reads: steps.csv (per step: time, T, wall seconds, Newton iterations),
 snap_T<T>.npz (material point coordinates, all three, and volumes at T = 0, 0.1, ..., 0.8) and
 summary.json (totals). The 3D counterpart of ../shared/anchors/kratos/run_case.py, whose
 snapshots keep x and y only.
