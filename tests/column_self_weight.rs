@@ -16,10 +16,11 @@ use talus::step::{StepSettings, Stepper, TimeScheme};
 
 /// Settle the column; returns the relative error of the top points' displacement.
 fn settle<const D: usize>(n: usize, kind: ElementKind, ppc: usize, scheme: TimeScheme, steps: usize, dt: f64) -> (f64, f64) {
-    settle_with::<D>(n, kind, None, ppc, scheme, steps, dt)
+    settle_with::<D>(n, kind, None, ppc, scheme, steps, dt, false)
 }
 
-/// [`settle`] with the GIMP basis when `gimp` names a domain rule.
+/// [`settle`] with the GIMP basis when `gimp` names a domain rule, and the volume smoothing.
+#[allow(clippy::too_many_arguments)]
 fn settle_with<const D: usize>(
     n: usize,
     kind: ElementKind,
@@ -28,6 +29,7 @@ fn settle_with<const D: usize>(
     scheme: TimeScheme,
     steps: usize,
     dt: f64,
+    volume_smoothing: bool,
 ) -> (f64, f64) {
     let h = H0 / n as f64;
     let up = D - 1;
@@ -50,7 +52,7 @@ fn settle_with<const D: usize>(
     let mut p = Particles::default();
     fill_box(&model, &mut p, [0.0; D], std::array::from_fn(|k| if k == up { H0 } else { W }), h, ppc, [0.0; D]);
     let x0 = p.x.clone();
-    let mut stepper = Stepper::new(StepSettings { scheme, rel_tol: 1e-9, max_iterations: 30, ..Default::default() });
+    let mut stepper = Stepper::new(StepSettings { scheme, rel_tol: 1e-9, max_iterations: 30, volume_smoothing, ..Default::default() });
     for k in 0..steps {
         stepper.step(&model, &mut p, k as f64 * dt, dt).expect("step");
     }
@@ -138,7 +140,7 @@ fn remapping_with_the_gimp_basis_converges_with_refinement() {
     for (domain, overall) in [(Domain::Undeformed, 2.0), (Domain::Deforming, 4.0)] {
         let errors: Vec<f64> = [8, 16, 32]
             .iter()
-            .map(|&n| settle_with::<2>(n, ElementKind::Quad4, Some(domain), 4, TimeScheme::QuasiStatic, 5, 1.0).0)
+            .map(|&n| settle_with::<2>(n, ElementKind::Quad4, Some(domain), 4, TimeScheme::QuasiStatic, 5, 1.0, false).0)
             .collect();
         eprintln!("{domain:?}: top errors after 5 steps {errors:?}");
         assert!(errors.iter().all(|&e| e < 0.01 / 3.0), "{domain:?}: {errors:?}");
@@ -148,13 +150,32 @@ fn remapping_with_the_gimp_basis_converges_with_refinement() {
 }
 
 #[test]
+fn volume_smoothing_converges_with_the_gimp_basis() {
+    // The volume smoothing (src/step/volume_smoothing.rs) projects J onto the nodes with lumped
+    // weights, which shifts a varying J by O(h J′) in the cells along the column's base and top,
+    // where a node's points lie on one side. Each re-mapped step commits that shift, so it is a
+    // discretisation error: with the GIMP basis (no cell-crossing error of its own) it falls
+    // with the cell. Measured (top error after 5 steps, uGIMP): 7.2e-3, 4.1e-3, 1.4e-3 at 8, 16,
+    // 32 cells against 2.9e-3, 2.6e-3, 1.1e-3 unsmoothed; asserted falling, by 2× at least
+    // from 8 to 32 cells (first order), and below the linear basis' 1% floor. (On the linear
+    // basis it adds about 1% to that floor's non-converging 1.4–2.4%.)
+    let errors: Vec<f64> = [8, 16, 32]
+        .iter()
+        .map(|&n| settle_with::<2>(n, ElementKind::Quad4, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 5, 1.0, true).0)
+        .collect();
+    eprintln!("smoothed uGIMP: top errors after 5 steps {errors:?}");
+    assert!(errors.windows(2).all(|w| w[1] < w[0]), "{errors:?}");
+    assert!(errors[0] / errors[2] > 2.0 && errors[0] < 0.01, "{errors:?}");
+}
+
+#[test]
 fn gimp_static_settlement_is_second_order_in_2d_and_3d() {
     // One static step from the seeded state: the points' domains tile the column, and the
     // GIMP solution converges at the linear basis' rate (measured Q4-GIMP 2.85e-3, 7.15e-4,
     // 1.79e-4: order 2.0).
     for (dim, errors) in [
-        (2, [8, 16].map(|n| settle_with::<2>(n, ElementKind::Quad4, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 1, 1.0).0)),
-        (3, [8, 16].map(|n| settle_with::<3>(n, ElementKind::Hex8, Some(Domain::Deforming), 8, TimeScheme::QuasiStatic, 1, 1.0).0)),
+        (2, [8, 16].map(|n| settle_with::<2>(n, ElementKind::Quad4, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 1, 1.0, false).0)),
+        (3, [8, 16].map(|n| settle_with::<3>(n, ElementKind::Hex8, Some(Domain::Deforming), 8, TimeScheme::QuasiStatic, 1, 1.0, false).0)),
     ] {
         let order = (errors[0] / errors[1]).log2();
         eprintln!("{dim}D GIMP one step: {errors:?}, order {order:.2}");
@@ -169,10 +190,10 @@ fn remapping_study() {
     let q = ElementKind::Quad4;
     let mut cp = Vec::new();
     for n in [8, 16, 32, 64, 128] {
-        let one = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 1, 1.0).0;
-        let u5 = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 5, 1.0).0;
-        let c5 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 5, 1.0).0;
-        let c10 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 10, 1.0).0;
+        let one = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 1, 1.0, false).0;
+        let u5 = settle_with::<2>(n, q, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 5, 1.0, false).0;
+        let c5 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 5, 1.0, false).0;
+        let c10 = settle_with::<2>(n, q, Some(Domain::Deforming), 4, TimeScheme::QuasiStatic, 10, 1.0, false).0;
         let linear = if n <= 64 {
             let (l1, l5) =
                 (settle::<2>(n, q, 4, TimeScheme::QuasiStatic, 1, 1.0).0, settle::<2>(n, q, 4, TimeScheme::QuasiStatic, 5, 1.0).0);

@@ -631,6 +631,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Built<D>, CaseError> {
         transfer: sv.transfer,
         pic_fraction: sv.pic_fraction,
         wall_momentum: sv.wall_momentum,
+        volume_smoothing: sv.volume_smoothing,
         ghost_penalty: sv.ghost_penalty,
         apex_stiffness: sv.apex_stiffness,
         verbose: false,

@@ -541,6 +541,9 @@ pub struct SolverSpec {
     /// The FLIP update at fixed nodes: "kept" (default) or "removed".
     #[serde(default)]
     pub wall_momentum: crate::step::WallMomentum,
+    /// Commit each step with the points' volume ratio projected onto the grid and back.
+    #[serde(default)]
+    pub volume_smoothing: bool,
     /// Ghost penalty factor γ on the material's boundary layer (0: none).
     #[serde(default)]
     pub ghost_penalty: f64,

@@ -25,6 +25,7 @@
 use super::locate::Located;
 use super::settings::Transfer;
 use super::time_scheme::Integrator;
+use super::volume_smoothing::Smoothing;
 use crate::formulation::TrialPoint;
 use crate::material::{ConstitutiveLaw, Regime};
 use crate::math::tensor::push;
@@ -49,6 +50,7 @@ pub fn g2p<const D: usize>(
     transfer: Transfer,
     pic: f64,
     integ: &Integrator,
+    smoothing: Option<Smoothing<'_>>,
 ) -> (f64, f64) {
     let mesh = &model.mesh;
     let nne = mesh.support_size();
@@ -94,15 +96,31 @@ pub fn g2p<const D: usize>(
                 acc_p[c] = if integ.dynamic { acc[c] } else { 0.0 };
             }
             mesh.wrap(x);
-            let f_new = t.f_inc * *f;
+            let mut f_new = t.f_inc * *f;
+            let mut be_trial = push(&t.f_inc, &h.be);
+            let (response, pi) = match smoothing {
+                // The step with its volume scaled by s (see [`super::volume_smoothing`]).
+                Some(sm) if sm.ratio[p] != 1.0 => {
+                    let s = sm.ratio[p];
+                    let stretch = s.powf(1.0 / D as f64);
+                    for r in 0..D {
+                        for c in 0..3 {
+                            f_new[(r, c)] *= stretch;
+                        }
+                    }
+                    be_trial *= s.powf(2.0 / 3.0);
+                    let r = law.update(&be_trial, h, sm.mixed.then_some(t.mean), integ.dt);
+                    (r, if sm.mixed { t.mean } else { r.pi_law })
+                }
+                _ => (t.response, t.mean),
+            };
             *f = f_new;
-            let be_trial = push(&t.f_inc, &h.be);
-            *h = law.commit(&be_trial, h, &t.response);
-            *st = t.response.tau / f_new.determinant();
-            *mean = t.mean;
-            *reg = t.response.regime as u8;
-            let yielding = matches!(t.response.regime, Regime::Plastic | Regime::Edge);
-            (crate::math::dim::dot(&d, &d), if yielding { std::f64::consts::SQRT_2 * t.response.dgamma } else { 0.0 })
+            *h = law.commit(&be_trial, h, &response);
+            *st = response.tau / f_new.determinant();
+            *mean = pi;
+            *reg = response.regime as u8;
+            let yielding = matches!(response.regime, Regime::Plastic | Regime::Edge);
+            (crate::math::dim::dot(&d, &d), if yielding { std::f64::consts::SQRT_2 * response.dgamma } else { 0.0 })
         })
         // The largest squared distance and plastic increment: exact in any order, so the same for
         // any thread count.

@@ -21,6 +21,7 @@ pub mod pressure;
 pub mod settings;
 pub mod time_scheme;
 pub mod transfer;
+pub mod volume_smoothing;
 
 pub use settings::{Formulation, PppIntegration, StepSettings, TimeScheme, Transfer, WallMomentum};
 
@@ -339,6 +340,8 @@ pub struct Stepper<const D: usize> {
     plane_forces: Vec<[f64; D]>,
     /// The bands of the slip surfaces that cross cells in the current step.
     bands: slip::Bands,
+    /// Each point's J̄ / J of the current step (volume smoothing only; see [`volume_smoothing`]).
+    volume_ratio: Vec<f64>,
 }
 
 impl<const D: usize> Stepper<D> {
@@ -371,6 +374,7 @@ impl<const D: usize> Stepper<D> {
             plane_contacts: Vec::new(),
             plane_forces: Vec::new(),
             bands: slip::Bands::default(),
+            volume_ratio: Vec::new(),
         }
     }
 
@@ -713,6 +717,10 @@ impl<const D: usize> Stepper<D> {
                 }
             }
         }
+        let smoothing = self.settings.volume_smoothing.then(|| {
+            volume_smoothing::ratios(model, particles, &self.located, self.buffers.trial(), &mut self.volume_ratio);
+            volume_smoothing::Smoothing { ratio: &self.volume_ratio, mixed: self.settings.formulation == Formulation::Mixed }
+        });
         let (travel, plastic) = g2p::g2p(
             model,
             particles,
@@ -725,6 +733,7 @@ impl<const D: usize> Stepper<D> {
             self.settings.transfer,
             self.settings.pic_fraction,
             &integ,
+            smoothing,
         );
         if self.settings.transfer == Transfer::Apic {
             if integ.dynamic {

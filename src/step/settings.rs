@@ -84,6 +84,9 @@ pub struct StepSettings {
     pub pic_fraction: f64,
     /// The FLIP update at the nodes a Dirichlet condition holds.
     pub wall_momentum: WallMomentum,
+    /// Commit each step with the points' volume ratio J projected onto the grid and back (see
+    /// [`super::volume_smoothing`]).
+    pub volume_smoothing: bool,
     /// Ghost penalty factor γ on the boundary layer's faces (GIMP: rows; 0: none; see
     /// [`super::ghost`]).
     pub ghost_penalty: f64,
@@ -110,6 +113,7 @@ impl Default for StepSettings {
             transfer: Transfer::Flip,
             pic_fraction: 0.0,
             wall_momentum: WallMomentum::Kept,
+            volume_smoothing: false,
             ghost_penalty: 0.0,
             apex_stiffness: 0.0,
             verbose: false,

@@ -1,0 +1,83 @@
+//! Volume smoothing (`solver.volume_smoothing`): each step's volume change taken from the grid's
+//! field of J, not each point's own.
+//!
+//! A point carries its volume ratio J = det F — and with it its elastic volume θ = ln Jᵉ, whose
+//! Kirchhoff mean stress is π = K θ — from cell to cell as history. The grid sees only weighted
+//! sums over each element of what the points carry (the internal forces Σ_p V σ ∇N_a; in the
+//! mixed formulation also the continuity equation's Σ_p V₀ N_a (π_law − π_h)). Two points of one
+//! element whose differences cancel in those sums produce no force, and nothing ever removes the
+//! difference: it is the volumetric kin of FLIP's sub-grid velocity (`src/step/g2p.rs`). Shearing
+//! flow over a no-slip floor, whose cells have their lower nodes held, piles such differences
+//! up: on the quick column (docs/column-study.md §9, §14) the points within a quarter cell of the
+//! floor came to rest compressed to J ≈ 0.6–0.8 at up to 15 (mixed) and 90 (irreducible) times
+//! their local lithostatic pressure, while points above them in the same cells had opened to
+//! J = 2–7, stress-free.
+//!
+//! With smoothing, each step's new volume ratio J_p = det(f_p F_p) is projected onto the nodes
+//! (lumped, mass-weighted L²) and interpolated back,
+//!
+//! ```text
+//!   J_a = Σ_p N_a m_p J_p / Σ_p N_a m_p,     J̄_p = Σ_a N_a(x_p) J_a,     s_p = J̄_p / J_p
+//! ```
+//!
+//! and the point's step is committed with its volume scaled by s_p: the in-plane stretch
+//! s^(1/D) on F (so det F = J̄ and, in plane strain, F_zz stays 1), the isotropic s^(2/3) on the
+//! trial bᵉ (so θ moves by ln s and the deviatoric trial is untouched), the law's update taken
+//! again at that trial (its return, tension cut-off and rate, with the step's Δt and, mixed, the
+//! same interpolated pressure π_h). The plastic volume change this implies in plane strain (the
+//! in-plane stretch is not isotropic in 3D) is nil where s = 1 and small beside the step's.
+//!
+//! Σ_p m_p J̄_p = Σ_a J_a Σ_p N_a m_p = Σ_p m_p J_p (the shape functions sum to one): the
+//! smoothing moves volume between points and keeps the body's. Within a step nothing changes,
+//! so Newton converges as without it; the smoothed commit leaves the step's equilibrium a little
+//! out of balance, which the next step's Newton removes. It is a projection of the volume onto
+//! the grid, as J̄ methods for near-incompressibility in particle methods do inside the step
+//! (F̄ MPM; Moutsanidis et al. 2020's J projection); here it acts once per step, after Newton.
+//! Measured in docs/column-study.md §14 (`scripts/volume_smoothing_study.sh`), checked in
+//! `tests/volume_smoothing.rs`.
+
+use super::locate::Located;
+use crate::formulation::TrialPoint;
+use crate::model::Model;
+use crate::particles::Particles;
+use rayon::prelude::*;
+
+/// What [`super::g2p`] needs to commit a smoothed step.
+#[derive(Clone, Copy, Debug)]
+pub struct Smoothing<'a> {
+    /// s_p = J̄_p / J_p, in the points' order.
+    pub ratio: &'a [f64],
+    /// Whether the law takes the interpolated pressure π_h (the mixed formulation).
+    pub mixed: bool,
+}
+
+/// The ratios s_p = J̄_p / J_p of the step whose converged trial states are `trial` (indexed by
+/// [`Located::slot`]), written into `out`. The projection is one pass over the points grouped by
+/// element in increasing element order: the same sums in the same order with any number of
+/// threads.
+pub fn ratios<const D: usize>(model: &Model<D>, particles: &Particles<D>, located: &Located<D>, trial: &[TrialPoint], out: &mut Vec<f64>) {
+    let mesh = &model.mesh;
+    let nn = mesh.n_nodes();
+    let new_j = |p: usize| trial[located.slot[p] as usize].f_inc.determinant() * particles.f[p].determinant();
+    let (mut sum, mut weight) = (vec![0.0; nn], vec![0.0; nn]);
+    for (k, &e) in located.active.iter().enumerate() {
+        let nodes = mesh.support(e as usize);
+        for &p in &located.order[located.start[k] as usize..located.start[k + 1] as usize] {
+            let p = p as usize;
+            let (n, j) = (located.values(mesh, p), new_j(p));
+            for (&i, &w) in nodes.iter().zip(&n) {
+                let w = w * particles.mass[p];
+                sum[i as usize] += w * j;
+                weight[i as usize] += w;
+            }
+        }
+    }
+    // A node no point weighs (its shape function vanishes at all of them) is used by none.
+    let nodal: Vec<f64> = sum.iter().zip(&weight).map(|(&s, &w)| if w > 0.0 { s / w } else { 0.0 }).collect();
+    out.clear();
+    out.par_extend((0..particles.len()).into_par_iter().map(|p| {
+        let n = located.values(mesh, p);
+        let jbar: f64 = mesh.support(located.elem[p] as usize).iter().zip(&n).map(|(&i, &w)| w * nodal[i as usize]).sum();
+        jbar / new_j(p)
+    }));
+}
