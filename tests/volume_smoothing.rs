@@ -77,8 +77,8 @@ fn a_smoothed_deposit_rests_dense_at_its_lithostatic_pressure() {
     // lithostatic value. Unsmoothed, the floor's cells keep compressed points beside opened
     // ones (J from 0.62 to 6.7; pressure up to 15× (mixed) and 91× (irreducible) the lithostatic
     // value under the point: docs/column-study.md §9, §14). Smoothed, measured at 0.7 s: largest
-    // ratio 1.58 (irreducible) and 1.18 (mixed), J from 0.993 to 1.005 / 1.000 (at the rest
-    // clock's stop, 0.49–0.50 s: 1.9 and 2.9). Bounds: a cohesionless
+    // ratio 1.55 (irreducible) and 1.16 (mixed), J from 0.993 to 1.010 / 1.000 (at the rest
+    // clock's stop: docs/study/volume_smoothing.md). Bounds: a cohesionless
     // deposit at rest holds at most its passive state, a mean stress about twice the vertical
     // one at the seed's friction, and the lithostatic value of a point within a cell of the
     // surface is uncertain by half a cell of depth (another factor of up to 2): 4. The law is

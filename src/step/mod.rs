@@ -718,7 +718,14 @@ impl<const D: usize> Stepper<D> {
             }
         }
         let smoothing = self.settings.volume_smoothing.then(|| {
-            volume_smoothing::ratios(model, particles, &self.located, self.buffers.trial(), &mut self.volume_ratio);
+            volume_smoothing::ratios(
+                model,
+                particles,
+                &self.located,
+                self.buffers.trial(),
+                integ.dynamic.then_some(dt),
+                &mut self.volume_ratio,
+            );
             volume_smoothing::Smoothing { ratio: &self.volume_ratio, mixed: self.settings.formulation == Formulation::Mixed }
         });
         let (travel, plastic) = g2p::g2p(

@@ -14,30 +14,42 @@
 //! J = 2–7, stress-free.
 //!
 //! With smoothing, each step's new volume ratio J_p = det(f_p F_p) is projected onto the nodes
-//! (lumped, mass-weighted L²) and interpolated back,
+//! (lumped L², weighted by the points' reference volumes V₀) and interpolated back,
 //!
 //! ```text
-//!   J_a = Σ_p N_a m_p J_p / Σ_p N_a m_p,     J̄_p = Σ_a N_a(x_p) J_a,     s_p = J̄_p / J_p
+//!   J_a = Σ_p N_a V₀,p J_p / Σ_p N_a V₀,p,     J̄_p = Σ_a N_a(x_p) J_a,
+//!   J_p ← J_p + w (J̄_p − J_p),     w = 1 − exp(−Δt / τ),   τ = h / c,   c = max √((K + 4G/3) / ρ₀)
 //! ```
 //!
-//! and the point's step is committed with its volume scaled by s_p: the in-plane stretch
-//! s^(1/D) on F (so det F = J̄ and, in plane strain, F_zz stays 1), the isotropic s^(2/3) on the
-//! trial bᵉ (so θ moves by ln s and the deviatoric trial is untouched), the law's update taken
-//! again at that trial (its return, tension cut-off and rate, with the step's Δt and, mixed, the
-//! same interpolated pressure π_h). The plastic volume change this implies in plane strain (the
-//! in-plane stretch is not isotropic in 3D) is nil where s = 1 and small beside the step's.
+//! (w = 1 in a quasi-static step), and the point's step is committed with its volume scaled by
+//! s_p = 1 + w (J̄_p / J_p − 1): the in-plane stretch s^(1/D) on F (so det F takes the new J and,
+//! in plane strain, F_zz stays 1), the isotropic s^(2/3) on the trial bᵉ (so θ moves by ln s and
+//! the deviatoric trial is untouched), the law's update taken again at that trial (its return,
+//! tension cut-off and rate, with the step's Δt and, mixed, the same interpolated pressure π_h).
 //!
-//! Σ_p m_p J̄_p = Σ_a J_a Σ_p N_a m_p = Σ_p m_p J_p (the shape functions sum to one): the
-//! smoothing moves volume between points and keeps the body's. Within a step nothing changes,
-//! so Newton converges as without it; the smoothed commit leaves the step's equilibrium a little
-//! out of balance, which the next step's Newton removes. It is a projection of the volume onto
-//! the grid, as J̄ methods for near-incompressibility in particle methods do inside the step
-//! (F̄ MPM; Moutsanidis et al. 2020's J projection); here it acts once per step, after Newton.
+//! *Why a relaxation.* The lumped projection is not a projector: applied to a J field the grid
+//! resolves, it still averages it over each node's patch. Applied once per step it would smooth
+//! the resolved field once per step, and the answer would depend on the number of steps: on the
+//! quick column H_f/l₀ = 1.052 with adaptive steps (139) but 0.938 with Δt = 1e-4 s (4,956).
+//! Relaxing towards J̄ over a fixed time τ — the time a pressure wave takes to cross a cell —
+//! makes the smoothing a rate, the same for any Δt below τ (1.052, 1.047, 1.043 with adaptive
+//! steps, 1e-3 and 1e-4 s): a volumetric diffusion of strength about h c, which vanishes with
+//! the cell. With one w for every point, Σ_p V₀,p J̄_p = Σ_a J_a Σ_p N_a V₀,p = Σ_p V₀,p J_p (the
+//! shape functions sum to one): the smoothing moves volume between points and keeps the body's.
+//!
+//! Within a step nothing changes, so Newton converges as without it; the smoothed commit leaves
+//! the step's equilibrium a little out of balance, which the next step's Newton removes. Near a
+//! body's boundary a node's points lie on one side, and the projection shifts a varying J by
+//! O(h J′) there: a first-order error (with the GIMP basis the re-mapped self-weight column
+//! converges at first order with it, `tests/column_self_weight.rs`). It is a projection of the
+//! volume onto the grid, as J̄ methods for near-incompressibility in particle methods do inside
+//! the step (F̄ MPM; Moutsanidis et al. 2020's J projection); here it acts after Newton.
 //! Measured in docs/column-study.md §14 (`scripts/volume_smoothing_study.sh`), checked in
 //! `tests/volume_smoothing.rs`.
 
 use super::locate::Located;
 use crate::formulation::TrialPoint;
+use crate::material::ConstitutiveLaw;
 use crate::model::Model;
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -51,11 +63,18 @@ pub struct Smoothing<'a> {
     pub mixed: bool,
 }
 
-/// The ratios s_p = J̄_p / J_p of the step whose converged trial states are `trial` (indexed by
-/// [`Located::slot`]), written into `out`. The projection is one pass over the points grouped by
-/// element in increasing element order: the same sums in the same order with any number of
-/// threads.
-pub fn ratios<const D: usize>(model: &Model<D>, particles: &Particles<D>, located: &Located<D>, trial: &[TrialPoint], out: &mut Vec<f64>) {
+/// The ratios s_p of the step whose converged trial states are `trial` (indexed by
+/// [`Located::slot`]), written into `out`; `dt` is the step's Δt, None for a quasi-static step.
+/// The projection is one pass over the points grouped by element in increasing element order:
+/// the same sums in the same order with any number of threads.
+pub fn ratios<const D: usize>(
+    model: &Model<D>,
+    particles: &Particles<D>,
+    located: &Located<D>,
+    trial: &[TrialPoint],
+    dt: Option<f64>,
+    out: &mut Vec<f64>,
+) {
     let mesh = &model.mesh;
     let nn = mesh.n_nodes();
     let new_j = |p: usize| trial[located.slot[p] as usize].f_inc.determinant() * particles.f[p].determinant();
@@ -66,7 +85,7 @@ pub fn ratios<const D: usize>(model: &Model<D>, particles: &Particles<D>, locate
             let p = p as usize;
             let (n, j) = (located.values(mesh, p), new_j(p));
             for (&i, &w) in nodes.iter().zip(&n) {
-                let w = w * particles.mass[p];
+                let w = w * particles.volume0[p];
                 sum[i as usize] += w * j;
                 weight[i as usize] += w;
             }
@@ -74,10 +93,19 @@ pub fn ratios<const D: usize>(model: &Model<D>, particles: &Particles<D>, locate
     }
     // A node no point weighs (its shape function vanishes at all of them) is used by none.
     let nodal: Vec<f64> = sum.iter().zip(&weight).map(|(&s, &w)| if w > 0.0 { s / w } else { 0.0 }).collect();
+    let w = dt.map_or(1.0, |dt| -(-dt / relaxation_time(model)).exp_m1());
     out.clear();
     out.par_extend((0..particles.len()).into_par_iter().map(|p| {
         let n = located.values(mesh, p);
-        let jbar: f64 = mesh.support(located.elem[p] as usize).iter().zip(&n).map(|(&i, &w)| w * nodal[i as usize]).sum();
-        jbar / new_j(p)
+        let jbar: f64 = mesh.support(located.elem[p] as usize).iter().zip(&n).map(|(&i, &v)| v * nodal[i as usize]).sum();
+        1.0 + w * (jbar / new_j(p) - 1.0)
     }));
+}
+
+/// τ = h / c: the time the fastest pressure wave of the model's materials, c = √((K + 4G/3)/ρ₀),
+/// takes to cross a cell.
+fn relaxation_time<const D: usize>(model: &Model<D>) -> f64 {
+    let c =
+        model.materials.iter().map(|m| ((m.law.bulk_modulus() + 4.0 / 3.0 * m.law.shear_modulus()) / m.density).sqrt()).fold(0.0, f64::max);
+    model.mesh.characteristic_size() / c
 }
