@@ -2,7 +2,7 @@
 # The granular column collapse study (issue #5, docs/column-study.md): every run, figure and table.
 #   scripts/column_study.sh            # all parts (about 3 hours on 2 cores)
 #   scripts/column_study.sh seed mesh  # some parts: seed08 (seed runs to T = 0.8 only) mesh ratios beads beads-walls beads-k0 beads-edge mixed-apex dt
-#                                      # locking seed perf figures quad16
+#                                      # locking seed perf figures quad16 smoothed
 #   THREADS=1 scripts/column_study.sh ratios & THREADS=1 scripts/column_study.sh seed   # two at once
 # Runs that already finished (summary.json says so) are not repeated. Output: out/study/,
 # figures and tables: docs/study/.
@@ -218,6 +218,33 @@ if want quad16; then
   $T compare "$OUT"/quad16_beads_0.008_*_irreducible "$OUT"/quad16_beads_0.004_*_irreducible \
              --out "$DOC/quad16_beads" --table-only --laws
   rm -f "$DOC"/quad16*/{corner_angle,energy,runout,heights}.{png,svg} "$DOC"/quad16*/*_vs_a.svg
+fi
+
+if want smoothed; then
+  # The sand of §4 (checkerboard, both formulations; quadrilaterals with 16 points, irreducible)
+  # and the beads (0.008 and 0.004 m, irreducible) with the volume smoothing (§14,
+  # solver.volume_smoothing): docs/study/smoothed/, smoothed_quad16/, smoothed_beads/.
+  vs=(--set solver.volume_smoothing=true)
+  q16=(--set 'grid.element="quad"' --set bodies.0.points_per_cell=16)
+  sand=(--set grid.cell_size=0.008 --set grid.max=[1.0,0.32] --set solver.dt=1e-4 --set solver.end_time=1.2 --set output.every=0.008)
+  for a in 0.5 1 1.5 2 3; do
+    h0=$(awk "BEGIN { print $a * 0.1 }")
+    for f in irreducible mixed; do
+      run "smoothed_ratio_${a}_$f" cases/column_collapse_wall.toml "${vs[@]}" "${sand[@]}" --set solver.formulation=$f \
+        --set bodies.0.max=[0.1,$h0] --set scales.height=$h0
+    done
+    run "smoothed_quad16_ratio_${a}_irreducible" cases/column_collapse_wall.toml "${vs[@]}" "${q16[@]}" "${sand[@]}" \
+      --set bodies.0.max=[0.1,$h0] --set scales.height=$h0
+    for h in 0.008 0.004; do
+      run "smoothed_beads_${h}_${a}_irreducible" cases/column_collapse_wall.toml "${beads[@]}" "${vs[@]}" \
+        --set grid.cell_size=$h --set bodies.0.max=[0.1,$h0] --set scales.height=$h0
+    done
+  done
+  $T compare "$OUT"/smoothed_ratio_*_irreducible "$OUT"/smoothed_ratio_*_mixed --out "$DOC/smoothed" --table-only --laws
+  $T compare "$OUT"/smoothed_quad16_ratio_*_irreducible --out "$DOC/smoothed_quad16" --table-only --laws
+  $T compare "$OUT"/smoothed_beads_0.008_*_irreducible "$OUT"/smoothed_beads_0.004_*_irreducible \
+             --out "$DOC/smoothed_beads" --table-only --laws
+  rm -f "$DOC"/smoothed*/{corner_angle,energy,runout,heights}.{png,svg} "$DOC"/smoothed*/*_vs_a.svg
 fi
 
 if want figures; then

@@ -157,8 +157,7 @@ fn volume_smoothing_converges_with_the_gimp_basis() {
     // discretisation error: with the GIMP basis (no cell-crossing error of its own) it falls
     // with the cell. Measured (top error after 5 steps, uGIMP): 7.2e-3, 4.1e-3, 1.4e-3 at 8, 16,
     // 32 cells against 2.9e-3, 2.6e-3, 1.1e-3 unsmoothed; asserted falling, by 2× at least
-    // from 8 to 32 cells (first order), and below the linear basis' 1% floor. (On the linear
-    // basis it adds about 1% to that floor's non-converging 1.4–2.4%.)
+    // from 8 to 32 cells (first order), and below the linear basis' 1% floor.
     let errors: Vec<f64> = [8, 16, 32]
         .iter()
         .map(|&n| settle_with::<2>(n, ElementKind::Quad4, Some(Domain::Undeformed), 4, TimeScheme::QuasiStatic, 5, 1.0, true).0)
