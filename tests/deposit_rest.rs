@@ -6,7 +6,7 @@ use talus::case::{Case, build};
 use talus::simulation::Simulation;
 
 #[test]
-#[ignore = "study, about 5 minutes: the deposit-at-rest table of docs/column-study.md"]
+#[ignore = "study, about 10 minutes: the deposit-at-rest table of docs/column-study.md"]
 fn deposit_rest_study() {
     // cargo test --release --test deposit_rest -- --ignored --nocapture
     let variants: &[&[&str]] = &[
@@ -17,6 +17,8 @@ fn deposit_rest_study() {
         &["solver.transfer=\"apic\"", "solver.time_scheme=\"bossak\""],
         &["solver.formulation=\"mixed\""],
         &["solver.formulation=\"mixed\"", "solver.transfer=\"apic\"", "solver.time_scheme=\"bossak\""],
+        &["solver.volume_smoothing=true"],
+        &["solver.formulation=\"mixed\"", "solver.volume_smoothing=true"],
     ];
     for &variant in variants {
         let overrides: Vec<String> = variant.iter().map(|s| s.to_string()).collect();
@@ -24,10 +26,10 @@ fn deposit_rest_study() {
         let case = Case::load(Path::new("cases/column_collapse_quick.toml"), &overrides).unwrap();
         let b = build::<2>(&case).unwrap();
         let mut sim = Simulation::new(b.model, b.particles, b.settings, b.control.step_control());
-        // APIC's crest creeps on after 1.0 s, beyond the quick case's end time (0.7 s): its
-        // variants are followed to 2.0 s.
-        let apic = variant.contains("apic");
-        let intervals: &[(f64, f64)] = if apic { &[(0.5, 0.7), (0.7, 1.0), (1.0, 1.5), (1.5, 2.0)] } else { &[(0.5, 0.7), (0.7, 1.0)] };
+        // APIC's crest creeps on after 1.0 s, beyond the quick case's end time (0.7 s), and so
+        // do the smoothed deposits (docs/column-study.md §14): these variants are followed to 2.0 s.
+        let late = variant.contains("apic") || variant.contains("volume_smoothing");
+        let intervals: &[(f64, f64)] = if late { &[(0.5, 0.7), (0.7, 1.0), (1.0, 1.5), (1.5, 2.0)] } else { &[(0.5, 0.7), (0.7, 1.0)] };
         for &(t0, t1) in intervals {
             sim.advance_to(t0, &mut ()).unwrap();
             // Positions by point id (the steps may store the points in another order).

@@ -541,7 +541,7 @@ pub struct SolverSpec {
     /// The FLIP update at fixed nodes: "kept" (default) or "removed".
     #[serde(default)]
     pub wall_momentum: crate::step::WallMomentum,
-    /// Commit each step with the points' volume ratio projected onto the grid and back.
+    /// Commit each step with the points' volume ratio relaxed towards its projection onto the grid.
     #[serde(default)]
     pub volume_smoothing: bool,
     /// Ghost penalty factor γ on the material's boundary layer (0: none).

@@ -340,7 +340,8 @@ pub struct Stepper<const D: usize> {
     plane_forces: Vec<[f64; D]>,
     /// The bands of the slip surfaces that cross cells in the current step.
     bands: slip::Bands,
-    /// Each point's J̄ / J of the current step (volume smoothing only; see [`volume_smoothing`]).
+    /// The factor on each point's J in the current step (volume smoothing only; see
+    /// [`volume_smoothing`]).
     volume_ratio: Vec<f64>,
 }
 

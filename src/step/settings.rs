@@ -84,8 +84,8 @@ pub struct StepSettings {
     pub pic_fraction: f64,
     /// The FLIP update at the nodes a Dirichlet condition holds.
     pub wall_momentum: WallMomentum,
-    /// Commit each step with the points' volume ratio J projected onto the grid and back (see
-    /// [`super::volume_smoothing`]).
+    /// Commit each step with the points' volume ratio J relaxed towards its projection onto the
+    /// grid (see [`super::volume_smoothing`]).
     pub volume_smoothing: bool,
     /// Ghost penalty factor γ on the boundary layer's faces (GIMP: rows; 0: none; see
     /// [`super::ghost`]).

@@ -1,5 +1,5 @@
-//! Volume smoothing (`solver.volume_smoothing`): each step's volume change taken from the grid's
-//! field of J, not each point's own.
+//! Volume smoothing (`solver.volume_smoothing`): each point's volume ratio J relaxed towards the
+//! grid's field of J after every step.
 //!
 //! A point carries its volume ratio J = det F — and with it its elastic volume θ = ln Jᵉ, whose
 //! Kirchhoff mean stress is π = K θ — from cell to cell as history. The grid sees only weighted
@@ -21,7 +21,8 @@
 //!   J_p ← J_p + w (J̄_p − J_p),     w = 1 − exp(−Δt / τ),   τ = h / c,   c = max √((K + 4G/3) / ρ₀)
 //! ```
 //!
-//! (w = 1 in a quasi-static step), and the point's step is committed with its volume scaled by
+//! (w = 1 in a quasi-static step, which has no time: there it applies in full at every load
+//! step), and the point's step is committed with its volume scaled by
 //! s_p = 1 + w (J̄_p / J_p − 1): the in-plane stretch s^(1/D) on F (so det F takes the new J and,
 //! in plane strain, F_zz stays 1), the isotropic s^(2/3) on the trial bᵉ (so θ moves by ln s and
 //! the deviatoric trial is untouched), the law's update taken again at that trial (its return,
@@ -44,6 +45,15 @@
 //! converges at first order with it, `tests/column_self_weight.rs`). It is a projection of the
 //! volume onto the grid, as J̄ methods for near-incompressibility in particle methods do inside
 //! the step (F̄ MPM; Moutsanidis et al. 2020's J projection); here it acts after Newton.
+//!
+//! *What it costs a deposit at rest.* The relaxation goes on averaging the deposit's own J — its
+//! elastic compression, which grows with depth — over the patches of the nodes at its base and
+//! surface, where the lumped weights are one-sided, and equilibrium keeps restoring it: a slow
+//! volumetric creep. On the quick column the irreducible deposit has every point slower than
+//! 1 mm/s over 1.0–1.5 s (unsmoothed from 0.7 s), then two points of its crest at 1.5 mm/s; the
+//! mixed one has hundreds of points creeping at 1–2 mm/s at 2 s (`tests/deposit_rest.rs`,
+//! docs/column-study.md §9, §14).
+//!
 //! Measured in docs/column-study.md §14 (`scripts/volume_smoothing_study.sh`), checked in
 //! `tests/volume_smoothing.rs`.
 
@@ -57,7 +67,7 @@ use rayon::prelude::*;
 /// What [`super::g2p`] needs to commit a smoothed step.
 #[derive(Clone, Copy, Debug)]
 pub struct Smoothing<'a> {
-    /// s_p = J̄_p / J_p, in the points' order.
+    /// s_p = 1 + w (J̄_p / J_p − 1): the factor on each point's new J, in the points' order.
     pub ratio: &'a [f64],
     /// Whether the law takes the interpolated pressure π_h (the mixed formulation).
     pub mixed: bool,
