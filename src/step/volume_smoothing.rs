@@ -31,7 +31,8 @@
 //! *Why a relaxation.* The lumped projection is not a projector: applied to a J field the grid
 //! resolves, it still averages it over each node's patch. Applied once per step it would smooth
 //! the resolved field once per step, and the answer would depend on the number of steps: on the
-//! quick column H_f/l₀ = 1.052 with adaptive steps (139) but 0.938 with Δt = 1e-4 s (4,956).
+//! quick column H_f/l₀ = 1.052 with adaptive steps (139) but 0.938 with Δt = 1e-4 s (4,956;
+//! measured on aa8a156, which did so).
 //! Relaxing towards J̄ over a fixed time τ — the time a pressure wave takes to cross a cell —
 //! makes the smoothing a rate, the same for any Δt below τ (1.052, 1.047, 1.043 with adaptive
 //! steps, 1e-3 and 1e-4 s): a volumetric diffusion of strength about h c, which vanishes with
