@@ -92,3 +92,27 @@ fn a_smoothed_deposit_rests_dense_at_its_lithostatic_pressure() {
         assert!(lo > 0.96 && hi < 1.03, "{formulation}: J from {lo} to {hi}");
     }
 }
+
+#[test]
+fn the_smoothed_deposit_does_not_depend_on_the_step() {
+    // The smoothing relaxes J over the time a pressure wave crosses a cell, so that it acts as a
+    // rate and not once per step (src/step/volume_smoothing.rs). Applied in full at every step
+    // (aa8a156) it gave H_f/l₀ = 1.052 with adaptive steps and 0.938 with Δt = 1e-4 s (−11 %);
+    // relaxed, measured 1.052 and 1.043, deposit edges 1.621 and 1.599 (run to rest).
+    // Asserted: both within the 3 %.
+    let deposit = |dt: &str, name: &str| {
+        let o = vec!["solver.volume_smoothing=true".to_string(), format!("solver.dt={dt}")];
+        let case = Case::load(Path::new("cases/column_collapse_quick.toml"), &o).unwrap();
+        let dir = std::env::temp_dir().join(format!("talus-smoothing-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let s = talus::run::run(&case, &talus::run::RunOptions { out_dir: dir.clone(), ..Default::default() }, &mut ()).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        let c = s.column.expect("a column case");
+        (c.height_ratio, c.edge_runout_right.expect("a deposit edge"))
+    };
+    let (h_auto, e_auto) = deposit("\"auto\"", "auto");
+    let (h_small, e_small) = deposit("1e-4", "small");
+    eprintln!("H_f/l0 {h_auto:.4} / {h_small:.4}, edge {e_auto:.4} / {e_small:.4} (adaptive / 1e-4 s)");
+    assert!((h_small / h_auto - 1.0).abs() < 0.03, "{h_auto} {h_small}");
+    assert!((e_small / e_auto - 1.0).abs() < 0.03, "{e_auto} {e_small}");
+}
